@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(prps VERSION 0.1.0 DESCRIPTION "Parachute-Riser-Payload System simulator" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PRPS_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PRPS_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+# Warnings on everywhere; no -ffast-math so results are reproducible bit for bit.
+add_library(prps_warnings INTERFACE)
+target_compile_options(prps_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                               -Wno-sign-conversion)
+
+# The library: every layer below cli/. Globbing lets a new model be one new file.
+file(GLOB_RECURSE PRPS_LIB_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/math/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/multibody/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/models/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/system/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/newton_euler/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/sim/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/io/*.cpp)
+add_library(prps_lib STATIC ${PRPS_LIB_SOURCES})
+target_include_directories(prps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(prps_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                                      PkgConfig::TOMLPP PRIVATE prps_warnings)
+target_compile_definitions(prps_lib PUBLIC PRPS_VERSION="${PROJECT_VERSION}")
+
+file(GLOB PRPS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/cli/*.cpp)
+add_executable(prps ${PRPS_CLI_SOURCES})
+target_link_libraries(prps PRIVATE prps_lib CLI11::CLI11 prps_warnings)
+
+if(PRPS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PRPS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

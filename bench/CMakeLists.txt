@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+
+file(GLOB PRPS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(prps_bench ${PRPS_BENCH_SOURCES})
+target_link_libraries(prps_bench PRIVATE prps_lib benchmark::benchmark benchmark::benchmark_main
+                                         prps_warnings)
+target_compile_definitions(prps_bench PRIVATE PRPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Smoke test: every benchmark runs once in the test suite, so a broken benchmark fails CI.
+if(PRPS_BUILD_TESTS)
+  add_test(NAME bench_smoke COMMAND prps_bench --benchmark_min_time=0.001
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

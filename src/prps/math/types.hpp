@@ -1,0 +1,18 @@
+#pragma once
+// Fixed-size linear algebra types used everywhere; shapes are part of the type.
+#include <Eigen/Dense>
+
+namespace prps {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+template <int Rows, int Cols>
+using Mat = Eigen::Matrix<double, Rows, Cols>;
+template <int Rows>
+using Vec = Eigen::Matrix<double, Rows, 1>;
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegToRad = kPi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / kPi;
+
+}  // namespace prps

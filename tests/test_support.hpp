@@ -1,0 +1,39 @@
+#pragma once
+// Shared fixtures for the tests: the SRB system of MODEL.md section 5 and random states.
+#include <random>
+
+#include "prps/system/prps_model.hpp"
+
+namespace prps::test {
+
+/// The SRB case's masses and riser (MODEL.md section 5), in vacuum (no apparent mass).
+inline system::PrpsParams srb_params() {
+  system::PrpsParams p;
+  p.payload.mass_kg = 69321.0;
+  p.payload.inertia_B1_kg_m2 = Vec3(2259151.0, 9667065.6, 9667065.6).asDiagonal();
+  p.payload.r_J1_O1_B1_m = Vec3(25.0, 0.0, 0.0);
+  p.riser.mass_kg = 14.594;
+  p.riser.unstretched_length_m = 20.1;
+  p.riser.stiffness_N_per_m = 1e7;
+  p.riser.damping_N_s_per_m = 1.3e5;
+  p.parachute.mass_kg = 2210.991;
+  p.parachute.apparent_mass_kg = 0.0;
+  p.parachute.inertia_B3_kg_m2 = Vec3(2.0e5, 2.5e6, 2.5e6).asDiagonal();
+  p.parachute.cg_distance_m = 60.0;
+  return p;
+}
+
+/// A random state with every coordinate and speed non-zero and the riser stretched.
+inline void random_state(std::mt19937& rng, system::QVec& q, system::UVec& u) {
+  std::uniform_real_distribution<double> angle(-0.8, 0.8), rate(-0.5, 0.5), speed(-30.0, 30.0);
+  for (int i = 0; i < system::kX0; ++i) q[i] = angle(rng);
+  q[system::kX0] = 1500.0 + speed(rng);
+  q[system::kY0] = speed(rng);
+  q[system::kZ0] = speed(rng);
+  q[system::kLRiser] = 20.1 + 0.05 + 0.01 * rate(rng);
+  for (int i = 0; i < system::kX0; ++i) u[i] = rate(rng);
+  for (int i = system::kX0; i < system::kLRiser; ++i) u[i] = speed(rng);
+  u[system::kLRiser] = rate(rng);
+}
+
+}  // namespace prps::test
