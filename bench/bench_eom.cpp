@@ -1,0 +1,57 @@
+// Cost of one equations-of-motion evaluation and one RK4 step of the 12-DoF PRPS
+// (issue targets: < 0.5 us per evaluation, < 2 us per RK4 step on the project machine).
+#include <benchmark/benchmark.h>
+
+#include "prps/io/scenario.hpp"
+#include "prps/sim/rk4.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace {
+
+using namespace prps;
+
+io::Scenario vacuum_check() {
+  return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/vacuum_check.toml");
+}
+
+void BM_EomEvaluation(benchmark::State& state) {
+  const io::Scenario sc = vacuum_check();
+  const system::PrpsModel model(sc.params);
+  system::Workspace ws;
+  system::YVec y, dydt;
+  y << sc.q0, sc.u0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(y.data());
+    system::derivatives(model, 0.0, y, dydt, ws);
+    benchmark::DoNotOptimize(dydt.data());
+  }
+}
+BENCHMARK(BM_EomEvaluation);
+
+void BM_Rk4Step(benchmark::State& state) {
+  const io::Scenario sc = vacuum_check();
+  const system::PrpsModel model(sc.params);
+  system::Workspace ws;
+  sim::Rk4Workspace<system::kNy> rk;
+  system::YVec y0, y;
+  y0 << sc.q0, sc.u0;
+  auto rhs = [&](double t, const system::YVec& x, system::YVec& dx) {
+    system::derivatives(model, t, x, dx, ws);
+  };
+  double t = 0.0;
+  y = y0;
+  long n = 0;
+  for (auto _ : state) {
+    sim::rk4_step(rhs, t, y, 1e-3, y, rk);
+    t += 1e-3;
+    // Restart from the initial state now and then so the state stays representative.
+    if (++n % 1000 == 0) {
+      y = y0;
+      t = 0.0;
+    }
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_Rk4Step);
+
+}  // namespace

@@ -1,0 +1,113 @@
+// The `prps` command: parse arguments, call the library, print. Nothing else lives here.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "prps/io/eom_report.hpp"
+#include "prps/io/output_files.hpp"
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+
+namespace {
+
+// Exit codes, one per class of outcome (docs/cli.md).
+enum ExitCode : int {
+  kOk = 0,
+  kInternalError = 1,
+  kInputError = 2,
+  kDiverged = 3,
+  kSingularity = 4,
+  kStepBudget = 5,
+};
+
+int exit_code(prps::sim::RunStatus s) {
+  switch (s) {
+    case prps::sim::RunStatus::kCompleted:
+    case prps::sim::RunStatus::kGround:
+      return kOk;
+    case prps::sim::RunStatus::kDiverged:
+      return kDiverged;
+    case prps::sim::RunStatus::kSingularity:
+      return kSingularity;
+    case prps::sim::RunStatus::kStepBudget:
+      return kStepBudget;
+  }
+  return kInternalError;
+}
+
+int run_command(const std::string& scenario_file, const std::string& out_dir, bool wall_time) {
+  const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  const prps::system::PrpsModel model(sc.params);
+  const prps::sim::RunResult r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  std::filesystem::create_directories(out_dir);
+  const std::string csv = (std::filesystem::path(out_dir) / "history.csv").string();
+  const std::string json = (std::filesystem::path(out_dir) / "summary.json").string();
+  prps::io::write_file_atomically(csv, prps::io::history_csv(r.history));
+  prps::io::write_file_atomically(json, prps::io::run_summary(sc, r, wall_time).dump(2) + "\n");
+  std::cout << fmt::format("{}: {} at t = {:.4f} s ({} steps, {} rejected, {:.3f} s wall)\n{}\n",
+                           sc.name, prps::sim::to_string(r.status), r.t_final_s, r.steps,
+                           r.rejected_steps, r.wall_time_s, r.message);
+  std::cout << fmt::format("wrote {} and {}\n", csv, json);
+  return exit_code(r.status);
+}
+
+int eom_command(const std::string& scenario_file, const std::string& state_file, double t) {
+  const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  const prps::io::StateInput state = prps::io::read_state_json(state_file);
+  const prps::system::PrpsModel model(sc.params);
+  std::cout << prps::io::eom_report(model, t, state.q, state.u).dump(2) << "\n";
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"prps: 12-DoF Parachute-Riser-Payload System simulator (matrix-form Kane)"};
+  app.set_version_flag("--version", std::string(PRPS_VERSION));
+  app.require_subcommand(1);
+
+  std::string scenario, out_dir = "results", state_file;
+  bool no_wall_time = false;
+  double t = 0.0;
+  CLI::App* run = app.add_subcommand("run", "Simulate a scenario; write history.csv and summary.json");
+  run->add_option("scenario", scenario, "Scenario file (TOML, see docs/scenario.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("-o,--output", out_dir, "Output folder (created if missing)")->capture_default_str();
+  run->add_flag("--no-wall-time", no_wall_time,
+                "Omit the wall time from summary.json, so reruns are byte-identical");
+
+  CLI::App* eom = app.add_subcommand("eom", "Evaluate the equations of motion at one state; print JSON");
+  eom->add_option("scenario", scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  eom->add_option("--state", state_file,
+                  "State file {\"q\": {name: value}, \"u\": {name: value}} in SI units")
+      ->required()
+      ->check(CLI::ExistingFile);
+  eom->add_option("--time", t, "Time t [s]")->capture_default_str();
+
+  CLI::App* check = app.add_subcommand("check", "Validate a scenario file and exit");
+  check->add_option("scenario", scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*run) return run_command(scenario, out_dir, !no_wall_time);
+    if (*eom) return eom_command(scenario, state_file, t);
+    if (*check) {
+      const prps::io::Scenario sc = prps::io::load_scenario(scenario);
+      std::cout << fmt::format("{}: scenario '{}' is valid\n", scenario, sc.name);
+      return kOk;
+    }
+  } catch (const prps::io::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kInputError;
+  } catch (const prps::system::DynamicsError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kSingularity;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kInternalError;
+  }
+  return kOk;
+}

@@ -1,0 +1,34 @@
+#pragma once
+// Output files: the CSV time history, the JSON run summary, and the atomic write both use.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+
+namespace prps::io {
+
+/// Writes `content` to `path` through a temporary file in the same folder and a rename, so an
+/// interrupted run never leaves a complete-looking file. Throws std::runtime_error on failure.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Column header at the boundary: SI name plus unit suffix, angles converted to degrees
+/// ("theta_pay" [rad] -> "theta_pay_deg", "vx0" [m/s] -> "vx0_m_per_s").
+std::string output_column_name(const sim::Column& c);
+/// Factor from the SI value to the output unit (180/pi for angles and rates, else 1).
+double output_column_scale(const sim::Column& c);
+
+/// The time history as CSV text (round-trip precision, so outputs are bit-reproducible).
+std::string history_csv(const sim::TimeHistory& history);
+
+/// The run summary: scenario, status, final state, extrema of every column, run statistics and
+/// events. `include_wall_time` = false omits the only non-deterministic field.
+nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& result,
+                           bool include_wall_time = true);
+
+/// Generalized coordinates and speeds as JSON objects keyed by name, SI units.
+nlohmann::json q_json(const system::QVec& q);
+nlohmann::json u_json(const system::UVec& u);
+
+}  // namespace prps::io

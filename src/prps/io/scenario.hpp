@@ -1,0 +1,31 @@
+#pragma once
+// A scenario: the vehicle (payload, riser, parachute), the environment, the initial state, the
+// integrator and the run/output settings, read from TOML and validated (docs/scenario.md).
+#include <string>
+
+#include "prps/io/toml_reader.hpp"
+#include "prps/sim/integrator.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace prps::io {
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;  // file name (or "<text>") the scenario came from
+  system::PrpsParams params;
+  system::QVec q0 = system::QVec::Zero();
+  system::UVec u0 = system::UVec::Zero();
+  sim::IntegratorSettings integrator;
+  sim::RunSettings run;
+};
+
+/// Reads and validates a scenario file; throws ScenarioError with a located message.
+Scenario load_scenario(const std::string& file);
+/// Same, from TOML text; `name` stands for the file in messages.
+Scenario scenario_from_toml(std::string_view text, const std::string& name);
+/// Same, from a parsed document.
+Scenario scenario_from_table(const toml::table& doc, const std::string& name);
+
+}  // namespace prps::io

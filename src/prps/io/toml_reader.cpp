@@ -1,0 +1,306 @@
+#include "prps/io/toml_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+namespace prps::io {
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  const bool lo = min_inclusive ? v >= min : v > min;
+  const bool hi = max_inclusive ? v <= max : v < max;
+  return lo && hi;
+}
+
+std::string Range::describe() const {
+  const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
+  if (!has_min && !has_max) return "a finite number";
+  if (has_min && !has_max) {
+    if (min == 0.0) return min_inclusive ? "a number >= 0" : "a number > 0";
+    return fmt::format("a number {} {}", min_inclusive ? ">=" : ">", min);
+  }
+  if (!has_min) return fmt::format("a number {} {}", max_inclusive ? "<=" : "<", max);
+  return fmt::format("a number in {}{}, {}{}", min_inclusive ? "[" : "(", min, max,
+                     max_inclusive ? "]" : ")");
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+const toml::table& TableReader::empty_table() {
+  static const toml::table kEmpty;
+  return kEmpty;
+}
+
+TableReader::TableReader(const toml::table& table, std::string path, std::string file)
+    : table_(&table), path_(std::move(path)), file_(std::move(file)) {}
+
+std::string TableReader::key_path(std::string_view key) const {
+  if (path_.empty()) return std::string(key);
+  if (key.empty()) return path_;
+  return fmt::format("{}.{}", path_, key);
+}
+
+std::string TableReader::location(const toml::node* node) const {
+  const toml::source_region& src = node ? node->source() : table_->source();
+  if (src.begin.line == 0) return file_;
+  return fmt::format("{}:{}:{}", file_, src.begin.line, src.begin.column);
+}
+
+void TableReader::fail(std::string_view key, const std::string& what) const {
+  const toml::node* node = key.empty() ? nullptr : table_->get(key);
+  throw ScenarioError(fmt::format("{}: key '{}': {}", location(node), key_path(key), what));
+}
+
+bool TableReader::has(std::string_view key) const { return table_->contains(key); }
+
+const toml::node* TableReader::get(std::string_view key) {
+  consumed_.insert(std::string(key));
+  return table_->get(key);
+}
+
+namespace {
+
+std::string describe_node(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string:
+      return fmt::format("the string \"{}\"", node.as_string()->get());
+    case toml::node_type::integer:
+      return fmt::format("the integer {}", node.as_integer()->get());
+    case toml::node_type::floating_point:
+      return fmt::format("the number {}", node.as_floating_point()->get());
+    case toml::node_type::boolean:
+      return fmt::format("the boolean {}", node.as_boolean()->get());
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
+  }
+}
+
+std::optional<double> as_number(const toml::node& node) {
+  if (node.is_floating_point()) return node.as_floating_point()->get();
+  if (node.is_integer()) return static_cast<double>(node.as_integer()->get());
+  return std::nullopt;
+}
+
+std::string with_unit(std::string_view unit) {
+  return unit.empty() ? std::string() : fmt::format(" [{}]", unit);
+}
+
+}  // namespace
+
+std::optional<double> TableReader::optional_number(std::string_view key, std::string_view unit,
+                                                   Range range) {
+  const toml::node* node = get(key);
+  if (!node) return std::nullopt;
+  const std::optional<double> v = as_number(*node);
+  if (!v) fail(key, fmt::format("expected {}{}, got {}", range.describe(), with_unit(unit),
+                                describe_node(*node)));
+  if (!range.contains(*v)) {
+    fail(key, fmt::format("expected {}{}, got {}", range.describe(), with_unit(unit), *v));
+  }
+  return v;
+}
+
+double TableReader::number(std::string_view key, std::string_view unit, Range range) {
+  const std::optional<double> v = optional_number(key, unit, range);
+  if (!v) {
+    throw ScenarioError(fmt::format("{}: missing required key '{}': expected {}{}",
+                                    location(nullptr), key_path(key), range.describe(),
+                                    with_unit(unit)));
+  }
+  return *v;
+}
+
+double TableReader::number_or(std::string_view key, double fallback, std::string_view unit,
+                              Range range) {
+  return optional_number(key, unit, range).value_or(fallback);
+}
+
+long TableReader::integer_or(std::string_view key, long fallback, long min, long max) {
+  const toml::node* node = get(key);
+  if (!node) return fallback;
+  if (!node->is_integer()) {
+    fail(key, fmt::format("expected an integer in [{}, {}], got {}", min, max, describe_node(*node)));
+  }
+  const long v = static_cast<long>(node->as_integer()->get());
+  if (v < min || v > max) fail(key, fmt::format("expected an integer in [{}, {}], got {}", min, max, v));
+  return v;
+}
+
+bool TableReader::boolean_or(std::string_view key, bool fallback) {
+  const toml::node* node = get(key);
+  if (!node) return fallback;
+  if (!node->is_boolean()) {
+    fail(key, fmt::format("expected true or false, got {}", describe_node(*node)));
+  }
+  return node->as_boolean()->get();
+}
+
+std::string TableReader::string_or(std::string_view key, std::string_view fallback) {
+  const toml::node* node = get(key);
+  if (!node) return std::string(fallback);
+  if (!node->is_string()) fail(key, fmt::format("expected a string, got {}", describe_node(*node)));
+  return node->as_string()->get();
+}
+
+std::string TableReader::choice_or(std::string_view key, std::string_view fallback,
+                                   std::initializer_list<std::string_view> allowed) {
+  std::string options;
+  for (std::string_view a : allowed) options += fmt::format("{}\"{}\"", options.empty() ? "" : ", ", a);
+  const toml::node* node = table_->get(key);
+  if (node && !node->is_string()) {
+    fail(key, fmt::format("expected one of {}, got {}", options, describe_node(*node)));
+  }
+  const std::string v = string_or(key, fallback);
+  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+    fail(key, fmt::format("expected one of {}, got \"{}\"", options, v));
+  }
+  return v;
+}
+
+Vec3 TableReader::vec3(std::string_view key, std::string_view unit) {
+  const toml::node* node = get(key);
+  if (!node) {
+    throw ScenarioError(fmt::format("{}: missing required key '{}': expected an array of 3 numbers{}",
+                                    location(nullptr), key_path(key), with_unit(unit)));
+  }
+  const toml::array* arr = node->as_array();
+  if (!arr || arr->size() != 3) {
+    fail(key, fmt::format("expected an array of 3 numbers{}, got {}", with_unit(unit),
+                          arr ? fmt::format("an array of {} elements", arr->size()) : describe_node(*node)));
+  }
+  Vec3 v;
+  for (int i = 0; i < 3; ++i) {
+    const std::optional<double> x = as_number(*arr->get(static_cast<std::size_t>(i)));
+    if (!x || !std::isfinite(*x)) {
+      fail(key, fmt::format("element {} must be a finite number{}", i, with_unit(unit)));
+    }
+    v[i] = *x;
+  }
+  return v;
+}
+
+Vec3 TableReader::vec3_or(std::string_view key, const Vec3& fallback, std::string_view unit) {
+  return has(key) ? vec3(key, unit) : (consumed_.insert(std::string(key)), fallback);
+}
+
+Mat3 TableReader::inertia(std::string_view key) {
+  const toml::node* node = get(key);
+  const std::string expected =
+      "expected [Ixx, Iyy, Izz] or a 3x3 array [[...], [...], [...]] in kg*m^2, symmetric "
+      "positive definite";
+  if (!node) {
+    throw ScenarioError(fmt::format("{}: missing required key '{}': {}", location(nullptr),
+                                    key_path(key), expected));
+  }
+  const toml::array* arr = node->as_array();
+  if (!arr || arr->size() != 3) fail(key, expected);
+  Mat3 m = Mat3::Zero();
+  if (arr->get(0)->is_array()) {
+    for (int i = 0; i < 3; ++i) {
+      const toml::array* row = arr->get(static_cast<std::size_t>(i))->as_array();
+      if (!row || row->size() != 3) fail(key, expected);
+      for (int j = 0; j < 3; ++j) {
+        const auto x = as_number(*row->get(static_cast<std::size_t>(j)));
+        if (!x || !std::isfinite(*x)) fail(key, expected);
+        m(i, j) = *x;
+      }
+    }
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const auto x = as_number(*arr->get(static_cast<std::size_t>(i)));
+      if (!x || !std::isfinite(*x)) fail(key, expected);
+      m(i, i) = *x;
+    }
+  }
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * m.cwiseAbs().maxCoeff()) {
+    fail(key, "the inertia tensor is not symmetric");
+  }
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(m);
+  if (!(eig.eigenvalues().minCoeff() > 0.0)) {
+    fail(key, fmt::format("the inertia tensor is not positive definite (smallest principal moment "
+                          "{} kg*m^2)", eig.eigenvalues().minCoeff()));
+  }
+  // Principal moments of a rigid body obey the triangle inequality.
+  const Vec3 e = eig.eigenvalues();
+  if (e[0] + e[1] < e[2] * (1 - 1e-12)) {
+    fail(key, "the principal moments violate the triangle inequality (I1 + I2 >= I3)");
+  }
+  return m;
+}
+
+TableReader TableReader::table(std::string_view key) {
+  const toml::node* node = get(key);
+  if (!node) {
+    throw ScenarioError(fmt::format("{}: missing required table [{}]", file_, key_path(key)));
+  }
+  if (!node->is_table()) fail(key, fmt::format("expected a table, got {}", describe_node(*node)));
+  return TableReader(*node->as_table(), key_path(key), file_);
+}
+
+TableReader TableReader::table_or_empty(std::string_view key) {
+  const toml::node* node = get(key);
+  if (!node) return TableReader(empty_table(), key_path(key), file_);
+  if (!node->is_table()) fail(key, fmt::format("expected a table, got {}", describe_node(*node)));
+  return TableReader(*node->as_table(), key_path(key), file_);
+}
+
+void TableReader::finish() const {
+  for (auto&& [k, node] : *table_) {
+    const std::string_view name = k.str();
+    if (consumed_.count(name)) continue;
+    std::string suggestion;
+    std::size_t best = 3;  // suggest only near misses
+    for (const std::string& known : consumed_) {
+      const std::size_t d = edit_distance(name, known);
+      if (d < best) {
+        best = d;
+        suggestion = known;
+      }
+    }
+    throw ScenarioError(fmt::format(
+        "{}: unknown key '{}'{}", location(&node), key_path(name),
+        suggestion.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", key_path(suggestion))));
+  }
+}
+
+toml::table parse_toml_text(std::string_view text, const std::string& name) {
+  try {
+    return toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", name, e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+  }
+}
+
+toml::table parse_toml_file(const std::string& file) {
+  try {
+    return toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    if (e.source().begin.line == 0) {
+      throw ScenarioError(fmt::format("{}: cannot read scenario: {}", file, e.description()));
+    }
+    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", file, e.source().begin.line,
+                                    e.source().begin.column, e.description()));
+  }
+}
+
+}  // namespace prps::io

@@ -1,0 +1,97 @@
+#pragma once
+// Strict, located reading of TOML tables: every value is checked for type and range, every
+// error names the file, the line, the key path and what was expected, and keys nobody read are
+// rejected (with a "did you mean" suggestion for near misses).
+#include <initializer_list>
+#include <limits>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "prps/math/types.hpp"
+
+namespace prps::io {
+
+/// A scenario input error; what() is the full located message.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Allowed interval of a number, printed in messages.
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_inclusive = true;
+  bool max_inclusive = true;
+
+  static Range any() { return {}; }
+  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), false, true}; }
+  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), true, true}; }
+  static Range closed(double lo, double hi) { return {lo, hi, true, true}; }
+  bool contains(double v) const;
+  std::string describe() const;
+};
+
+/// Reads one TOML table, remembering which keys were consumed.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string path, std::string file);
+
+  /// Required number in `range`; `unit` is printed in messages.
+  double number(std::string_view key, std::string_view unit, Range range = Range::any());
+  double number_or(std::string_view key, double fallback, std::string_view unit,
+                   Range range = Range::any());
+  std::optional<double> optional_number(std::string_view key, std::string_view unit,
+                                        Range range = Range::any());
+  long integer_or(std::string_view key, long fallback, long min, long max);
+  bool boolean_or(std::string_view key, bool fallback);
+  std::string string_or(std::string_view key, std::string_view fallback);
+  /// A string that must be one of `allowed`.
+  std::string choice_or(std::string_view key, std::string_view fallback,
+                        std::initializer_list<std::string_view> allowed);
+  /// A 3-vector of numbers.
+  Vec3 vec3(std::string_view key, std::string_view unit);
+  Vec3 vec3_or(std::string_view key, const Vec3& fallback, std::string_view unit);
+  /// An inertia tensor: [Ixx, Iyy, Izz] (principal) or a 3x3 array; symmetric positive definite.
+  Mat3 inertia(std::string_view key);
+
+  bool has(std::string_view key) const;
+  /// A required sub-table.
+  TableReader table(std::string_view key);
+  /// An optional sub-table; an empty table stands in when absent.
+  TableReader table_or_empty(std::string_view key);
+
+  /// Rejects every key that was not read.
+  void finish() const;
+
+  /// A located error about `key` of this table (or about the table itself when key is empty).
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  const toml::node* get(std::string_view key);
+  std::string key_path(std::string_view key) const;
+  std::string location(const toml::node* node) const;
+
+  const toml::table* table_;
+  std::string path_;
+  std::string file_;
+  std::set<std::string, std::less<>> consumed_;
+  static const toml::table& empty_table();
+};
+
+/// Parses a TOML document, turning syntax errors into located ScenarioErrors.
+toml::table parse_toml_file(const std::string& file);
+toml::table parse_toml_text(std::string_view text, const std::string& name);
+
+/// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+}  // namespace prps::io

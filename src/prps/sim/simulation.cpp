@@ -1,0 +1,154 @@
+#include "prps/sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace prps::sim {
+
+using system::kNb;
+using system::kNq;
+using system::kNu;
+using system::kNy;
+using system::YVec;
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kGround:
+      return "ground";
+    case RunStatus::kDiverged:
+      return "diverged";
+    case RunStatus::kSingularity:
+      return "singularity";
+    case RunStatus::kStepBudget:
+      return "step_budget";
+  }
+  return "unknown";
+}
+
+std::vector<Column> history_columns() {
+  std::vector<Column> c;
+  c.push_back({"t", "s"});
+  for (int i = 0; i < kNq; ++i) c.push_back({std::string(system::kQNames[i]), std::string(system::kQUnits[i])});
+  for (int i = 0; i < kNu; ++i) c.push_back({std::string(system::kUNames[i]), std::string(system::kUUnits[i])});
+  // Positions in N of the CGs O1, O2, O3 and the joints J1, J2 (Eq. 15).
+  for (const char* point : {"O1", "O2", "O3", "J1", "J2"}) {
+    for (const char* axis : {"x", "y", "z"}) c.push_back({fmt::format("r_N{}_N_{}", point, axis), "m"});
+  }
+  c.push_back({"riser_length", "m"});
+  c.push_back({"riser_tension", "N"});
+  c.push_back({"pitch_pay", "rad"});
+  c.push_back({"yaw_pay", "rad"});
+  c.push_back({"pitch_par", "rad"});
+  c.push_back({"yaw_par", "rad"});
+  c.push_back({"energy_kinetic", "J"});
+  c.push_back({"energy_potential", "J"});
+  return c;
+}
+
+namespace {
+
+// One history row from a state whose equations of motion were just evaluated into ws.
+void fill_row(const system::PrpsModel& model, double t, const YVec& y, const system::Workspace& ws,
+              std::vector<double>& row) {
+  std::size_t i = 0;
+  row[i++] = t;
+  for (int k = 0; k < kNy; ++k) row[i++] = y[k];
+  const std::array<Vec3, 5> points{ws.kin[system::kPayload].cg.r_N, ws.kin[system::kRiser].cg.r_N,
+                                   ws.kin[system::kParachute].cg.r_N,
+                                   ws.kin[system::kRiser].origin.r_N,
+                                   ws.kin[system::kParachute].origin.r_N};
+  for (const Vec3& p : points) {
+    for (int a = 0; a < 3; ++a) row[i++] = p[a];
+  }
+  row[i++] = y[system::kLRiser];
+  row[i++] = ws.riser_tension_N;
+  const auto pay = system::inertial_pitch_yaw(ws.kin[system::kPayload].C_N_B);
+  const auto par = system::inertial_pitch_yaw(ws.kin[system::kParachute].C_N_B);
+  row[i++] = pay.pitch_rad;
+  row[i++] = pay.yaw_rad;
+  row[i++] = par.pitch_rad;
+  row[i++] = par.yaw_rad;
+  const system::Energy e = system::energy(model, y.tail<kNu>(), ws);
+  row[i++] = e.kinetic_J;
+  row[i++] = e.gravity_J + e.strain_J;
+}
+
+}  // namespace
+
+RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const system::UVec& u0,
+                   const IntegratorSettings& integrator, const RunSettings& run) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult result;
+  result.history = TimeHistory(history_columns());
+  const std::size_t expected_rows =
+      static_cast<std::size_t>(std::min(run.end_time_s / run.output_interval_s, 1e6)) + 2;
+  result.history.reserve_rows(expected_rows);
+
+  system::Workspace ws;        // integrator stages
+  system::Workspace ws_output; // output rows: evaluated separately so stage values never leak in
+  auto rhs = [&model, &ws](double t, const YVec& y, YVec& dydt) {
+    system::derivatives(model, t, y, dydt, ws);
+  };
+  std::vector<double> row(result.history.columns().size());
+  auto observer = [&](double t, const YVec& y) {
+    system::evaluate(model, t, y.head<kNq>(), y.tail<kNu>(), ws_output);
+    fill_row(model, t, y, ws_output, row);
+    result.history.append(row.data());
+    return true;
+  };
+  std::vector<Event<kNy>> events;
+  if (run.stop_at_ground) {
+    events.push_back({"ground", [](double, const YVec& y) { return y[system::kX0]; }, -1, true});
+  }
+
+  YVec y0;
+  y0 << q0, u0;
+  try {
+    const IntegrationResult<kNy> r =
+        integrate(rhs, 0.0, y0, run.end_time_s, integrator, events, run.output_interval_s, observer);
+    result.t_final_s = r.t;
+    result.q_final = r.y.head<kNq>();
+    result.u_final = r.y.tail<kNu>();
+    result.steps = r.steps;
+    result.rejected_steps = r.rejected_steps;
+    result.rhs_evaluations = r.rhs_evaluations;
+    for (const auto& hit : r.events) result.events.push_back({hit.name, hit.t});
+    result.message = r.message;
+    switch (r.reason) {
+      case StopReason::kEndTime:
+      case StopReason::kObserverStop:
+        result.status = RunStatus::kCompleted;
+        break;
+      case StopReason::kTerminalEvent:
+        result.status = RunStatus::kGround;
+        result.message = fmt::format("ground contact (payload CG altitude x0 = 0) at t = {:.6f} s", r.t);
+        break;
+      case StopReason::kMaxSteps:
+        result.status = RunStatus::kStepBudget;
+        break;
+      case StopReason::kStepTooSmall:
+      case StopReason::kNonFinite:
+        result.status = RunStatus::kDiverged;
+        break;
+    }
+  } catch (const system::DynamicsError& e) {
+    // Keep what was computed: the history holds every output time reached before the failure.
+    result.status = RunStatus::kSingularity;
+    result.message = e.what();
+    const std::size_t n = result.history.rows();
+    if (n > 0) {
+      result.t_final_s = result.history.at(n - 1, 0);
+      for (int k = 0; k < kNq; ++k) result.q_final[k] = result.history.at(n - 1, 1 + k);
+      for (int k = 0; k < kNu; ++k) result.u_final[k] = result.history.at(n - 1, 1 + kNq + k);
+    }
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace prps::sim

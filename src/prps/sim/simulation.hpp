@@ -1,0 +1,51 @@
+#pragma once
+// One PRPS simulation: integrate the equations of motion from an initial state, stop at the end
+// time, the ground or a failure, and record the time history at the output interval.
+#include <string>
+#include <vector>
+
+#include "prps/sim/integrator.hpp"
+#include "prps/sim/time_history.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace prps::sim {
+
+/// Run control and outputs.
+struct RunSettings {
+  double end_time_s = 0.0;
+  double output_interval_s = 0.01;
+  bool stop_at_ground = true;  // terminal event when the payload CG altitude x0 reaches 0
+};
+
+/// How a run ended. `completed` and `ground` are successes.
+enum class RunStatus { kCompleted, kGround, kDiverged, kSingularity, kStepBudget };
+const char* to_string(RunStatus status);
+
+struct RunEvent {
+  std::string name;
+  double t_s = 0.0;
+};
+
+struct RunResult {
+  RunStatus status = RunStatus::kCompleted;
+  std::string message;
+  double t_final_s = 0.0;
+  system::QVec q_final = system::QVec::Zero();
+  system::UVec u_final = system::UVec::Zero();
+  long steps = 0;
+  long rejected_steps = 0;
+  long rhs_evaluations = 0;
+  double wall_time_s = 0.0;
+  std::vector<RunEvent> events;
+  TimeHistory history;
+};
+
+/// The columns every run records (SI units; io converts angles to degrees).
+std::vector<Column> history_columns();
+
+/// Simulates `model` from (q0, u0) at t = 0. Never throws for a diverging or singular run: the
+/// status says what happened and the history keeps what was computed up to then.
+RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const system::UVec& u0,
+                   const IntegratorSettings& integrator, const RunSettings& run);
+
+}  // namespace prps::sim
