@@ -5,6 +5,7 @@ file(GLOB_RECURSE PRPS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_executable(prps_tests ${PRPS_TEST_SOURCES})
 target_link_libraries(prps_tests PRIVATE prps_lib GTest::gtest GTest::gtest_main GTest::gmock
                                          prps_warnings)
+target_include_directories(prps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(prps_tests PRIVATE PRPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               PRPS_CLI_PATH="$<TARGET_FILE:prps>")
 add_dependencies(prps_tests prps)

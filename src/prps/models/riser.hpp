@@ -10,7 +10,7 @@ namespace prps::models {
 enum class RiserLaw {
   kTensionOnly,   // T = max(K (L - L0) + zeta Ldot, 0), and T = 0 while slack (L < L0): the default
   kLinearTwoWay,  // T = K (L - L0) + zeta Ldot for any sign: a two-way spring, used in tests
-  kRigid,         // L is held at its initial value; the tension is a constraint force (not computed)
+  kRigid,  // L is held at its initial value; the tension is a constraint force (not computed)
 };
 
 struct RiserParams {

@@ -1,0 +1,107 @@
+#include "prps/models/aerodynamics.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace prps::models {
+namespace {
+
+constexpr const char* kTable3Source =
+    "Iyer 2023 (Multibody Syst. Dyn., doi 10.1007/s11044-023-09939-z), Table 3, from Ibrahim & "
+    "Engdahl 1974";
+
+// SRB reference diameter [m] (MODEL.md section 4, default, unsourced).
+constexpr double kSrbDiameter_m = 3.7084;
+
+void require_finite(const AeroPolynomial& poly, const char* name) {
+  for (double c : poly.p) {
+    if (!std::isfinite(c)) {
+      throw std::invalid_argument(std::string("aerodynamics: ") + name +
+                                  " polynomial coefficients must be finite");
+    }
+  }
+}
+
+}  // namespace
+
+AeroCoefficients srb_coefficients_table3() {
+  return {{{0.6989, 0.1915e-8, 12.56, -0.1682e-7, -35.59}},
+          {{0.2355e-9, 3.645, -0.8473e-8, 15.20, 0.4432e-7}},
+          {{-0.1927, -7.032, -1.114, -12.87, 33.24}},
+          kTable3Source};
+}
+
+AeroCoefficients parachute_coefficients_table3() {
+  return {{{0.5755, -0.1637e-10, -0.8091, 0.3483e-10, 0.4228}},
+          {{0.2172e-11, 0.3795, -0.9339e-11, 0.3631, 0.0}},
+          {{-0.7229e-4, -0.2742, 0.2576e-2, -1.271, -0.02333}},
+          kTable3Source};
+}
+
+AeroParams srb_aero_params() {
+  AeroParams p;
+  p.coefficients = srb_coefficients_table3();
+  p.ref_area_m2 = kPi * 0.25 * kSrbDiameter_m * kSrbDiameter_m;
+  p.ref_length_m = kSrbDiameter_m;
+  return p;
+}
+
+AeroParams parachute_aero_params(double nominal_radius_m) {
+  AeroParams p;
+  p.coefficients = parachute_coefficients_table3();
+  p.ref_area_m2 = kPi * nominal_radius_m * nominal_radius_m;
+  p.ref_length_m = 2.0 * nominal_radius_m;
+  return p;
+}
+
+void validate(const AeroParams& params) {
+  if (!(std::isfinite(params.ref_area_m2) && params.ref_area_m2 > 0.0)) {
+    throw std::invalid_argument("aerodynamics: ref_area_m2 must be finite and > 0");
+  }
+  if (!(std::isfinite(params.ref_length_m) && params.ref_length_m > 0.0)) {
+    throw std::invalid_argument("aerodynamics: ref_length_m must be finite and > 0");
+  }
+  if (!(params.alpha_limit_rad > 0.0 && params.alpha_limit_rad <= kPi)) {
+    throw std::invalid_argument("aerodynamics: alpha_limit_rad must be in (0, pi]");
+  }
+  require_finite(params.coefficients.axial, "axial");
+  require_finite(params.coefficients.normal, "normal");
+  require_finite(params.coefficients.pitch_moment, "pitch_moment");
+}
+
+AeroLoads aero_loads(const AeroParams& params, const AeroInput& input) {
+  AeroLoads out;
+  const Vec3& v = input.v_air_B_m_per_s;
+
+  // Total angle of attack from the axial and cross-flow parts of v (x = X_B).
+  const double cross_speed = std::hypot(v.y(), v.z());
+  out.alpha_total_rad = std::atan2(cross_speed, -v.x());
+  const Vec3 c =
+      cross_speed > 0.0 ? Vec3(0.0, v.y() / cross_speed, v.z() / cross_speed) : Vec3::UnitZ();
+
+  // Eq. 39, held beyond the credible range of the fits.
+  out.alpha_limited = out.alpha_total_rad > params.alpha_limit_rad;
+  const double alpha = out.alpha_limited ? params.alpha_limit_rad : out.alpha_total_rad;
+  out.c_axial = params.coefficients.axial(alpha);
+  out.c_normal = params.coefficients.normal(alpha);
+  out.c_pitch_moment = params.coefficients.pitch_moment(alpha);
+
+  // Eq. 30: force along x and against the cross-flow, moment about x × c.
+  out.dynamic_pressure_Pa =
+      input.dynamic_pressure_ratio * 0.5 * input.density_kg_per_m3 * v.squaredNorm();
+  const double qs = input.force_factor * out.dynamic_pressure_Pa * params.ref_area_m2;
+  out.force_B_N = qs * (out.c_axial * Vec3::UnitX() - out.c_normal * c);
+  out.moment_ref_B_Nm = qs * params.ref_length_m * out.c_pitch_moment * Vec3::UnitX().cross(c);
+  return out;
+}
+
+Vec3 moment_about_cg(const Vec3& moment_ref_B_Nm, const Vec3& force_B_N, const Vec3& r_ref_B_m,
+                     const Vec3& r_cg_B_m) {
+  // MODEL.md section 4: the printed r_O/CP × F of Eq. 30 has the wrong sign.
+  return moment_ref_B_Nm + (r_ref_B_m - r_cg_B_m).cross(force_B_N);
+}
+
+}  // namespace prps::models

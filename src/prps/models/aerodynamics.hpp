@@ -1,0 +1,91 @@
+#pragma once
+// Aerodynamic loads of an axisymmetric body from polynomial coefficients in the total angle of
+// attack (Eqs. 30 and 39, resolved as in MODEL.md section 4).
+//
+// With x the body X axis and v the air-relative velocity of the body in body axes:
+//   α_T = atan2(|v⊥|, −v·x), v⊥ = v − (v·x)x, c = v⊥/|v⊥| (c = +Z_B when |v⊥| = 0),
+//   Q = ½ρ|v|², F = f·Q·S·[C_A(α_T)·x − C_N(α_T)·c], M_ref = f·Q·S·L·C_PM(α_T)·(x × c).
+// The body moves along −x in nominal flight (α_T = 0), so C_A > 0 is drag along +x, the normal
+// force opposes the cross-flow and C_PM < 0 turns x back towards −v (restoring).
+#include <array>
+#include <string>
+
+#include "prps/math/types.hpp"
+
+namespace prps::models {
+
+/// Eq. 39: C(α) = Σ p_i α^i, α in radians.
+struct AeroPolynomial {
+  std::array<double, 5> p{};
+  double operator()(double alpha_rad) const {
+    return p[0] + alpha_rad * (p[1] + alpha_rad * (p[2] + alpha_rad * (p[3] + alpha_rad * p[4])));
+  }
+};
+
+/// Axial, normal and pitching-moment coefficient fits with the source they come from.
+struct AeroCoefficients {
+  AeroPolynomial axial;
+  AeroPolynomial normal;
+  AeroPolynomial pitch_moment;
+  std::string source;  // where the fits come from (DESIGN.md rule 8)
+};
+
+/// SRB coefficients of the paper's Table 3 (Iyer 2023, from Ibrahim & Engdahl 1974).
+AeroCoefficients srb_coefficients_table3();
+/// Parachute coefficients of the paper's Table 3 (Iyer 2023, from Ibrahim & Engdahl 1974).
+AeroCoefficients parachute_coefficients_table3();
+
+/// One axisymmetric body's aerodynamic data.
+struct AeroParams {
+  AeroCoefficients coefficients;
+  double ref_area_m2 = 0.0;
+  double ref_length_m = 0.0;
+  /// Above this total angle of attack the coefficients are held at their value at the limit
+  /// (Table 3's fits are only credible for α_T ≲ 30°; MODEL.md default 35°).
+  double alpha_limit_rad = 35.0 * kDegToRad;
+};
+
+/// SRB of the validation case: Table 3 fits, S = π(3.7084/2)² m², L = 3.7084 m (MODEL.md,
+/// default, unsourced).
+AeroParams srb_aero_params();
+/// Parachute: Table 3 fits, S = πR0², L = 2R0 (MODEL.md, default, unsourced); R0 = 18.5 m (Table
+/// 2).
+AeroParams parachute_aero_params(double nominal_radius_m = 18.5);
+
+/// Throws std::invalid_argument if the reference values or the α limit are not positive and
+/// finite, the limit exceeds π, or a coefficient is not finite.
+void validate(const AeroParams& params);
+
+/// Inputs of one load evaluation.
+struct AeroInput {
+  /// Velocity of the body relative to the air, body axes [m/s].
+  Vec3 v_air_B_m_per_s = Vec3::Zero();
+  double density_kg_per_m3 = 0.0;
+  /// Eq. 30's force factor f (f_inf for the parachute, 1 for the payload).
+  double force_factor = 1.0;
+  /// Local over free-stream dynamic pressure (wake, Eq. 31); multiplies Q.
+  double dynamic_pressure_ratio = 1.0;
+};
+
+/// Loads at the reference point, body axes, and the flow quantities they came from.
+struct AeroLoads {
+  Vec3 force_B_N = Vec3::Zero();
+  Vec3 moment_ref_B_Nm = Vec3::Zero();
+  double alpha_total_rad = 0.0;
+  double dynamic_pressure_Pa = 0.0;
+  double c_axial = 0.0;
+  double c_normal = 0.0;
+  double c_pitch_moment = 0.0;
+  /// True when α_T exceeded the limit and the coefficients were held.
+  bool alpha_limited = false;
+};
+
+/// Eq. 30 with the MODEL.md resolution. No validation (call validate() once).
+AeroLoads aero_loads(const AeroParams& params, const AeroInput& input);
+
+/// Moment about the CG of loads given at the reference point: M = M_ref + (r_ref − r_CG) × F.
+/// Positions in body axes from any common origin [m].
+Vec3 moment_about_cg(const Vec3& moment_ref_B_Nm, const Vec3& force_B_N, const Vec3& r_ref_B_m,
+                     const Vec3& r_cg_B_m);
+
+}  // namespace prps::models

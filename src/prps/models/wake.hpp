@@ -1,0 +1,38 @@
+#pragma once
+// Forebody wake on the parachute dynamic pressure (Eqs. 31-32, MODEL.md section 4).
+//
+// The wake behind the forebody (payload) is a Gaussian velocity deficit
+//   u/U = 1 − D1·exp(D2·ρ̄²), ρ̄ = radial distance / D_B,
+//   D1 = a/(Z/D_B)^m, D2 = −1/(0.435·k²·(Z/D_B)^(2n))   (Eq. 32; 0.435 ≈ log10 e),
+// and Q_par/Q_∞ is the average of (u/U)² over the canopy disc of radius r̄ = r/D_B (Eq. 31):
+//   Q_par/Q_∞ = 1 + (2/r̄²)(D1/D2)[1 − e^(D2 r̄²) + (D1/4)e^(2 D2 r̄²) − D1/4].
+namespace prps::models {
+
+/// Wake constants (Heinrich & Eckstrom 1963 through Peterson & Johnson 2013; the values are
+/// MODEL.md's defaults, unsourced) and the forebody diameter.
+struct WakeParams {
+  double deficit_amplitude = 0.8;         // a
+  double spread = 0.501;                  // k
+  double amplitude_exponent = 2.0 / 3.0;  // m
+  double spread_exponent = 1.0 / 3.0;     // n
+  double forebody_diameter_m = 3.7084;    // D_B (SRB diameter, MODEL.md)
+};
+
+/// Throws std::invalid_argument naming the field unless every value is finite and > 0.
+void validate(const WakeParams& params);
+
+/// Result of one wake evaluation.
+struct WakeSample {
+  double dynamic_pressure_ratio = 1.0;  // Q_par/Q_∞
+  double d1 = 0.0;                      // centre-line deficit D1 (Eq. 32)
+  double d2 = 0.0;                      // D2 (Eq. 32)
+  bool in_wake = false;                 // false when Z <= 0 (canopy not downstream): ratio 1
+};
+
+/// Eq. 31 for a canopy of radius `canopy_radius_m` (>= 0) at distance `distance_m` (Z) behind the
+/// forebody's wake origin. r → 0 gives the centre-line value (1 − D1)²; Z <= 0 gives no wake.
+/// No validation (call validate() once).
+WakeSample wake_dynamic_pressure_ratio(const WakeParams& params, double canopy_radius_m,
+                                       double distance_m);
+
+}  // namespace prps::models

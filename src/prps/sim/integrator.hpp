@@ -1,0 +1,506 @@
+#pragma once
+// The one integrator interface of prps (DESIGN rule 11): integrate(f, t0, y0, t_end, settings,
+// events, output interval, observer) over any right side f(t, y), with RK4 or Dormand–Prince 5(4),
+// event location and output on an exact time grid. Models never see Runge–Kutta stages.
+//
+// Hand-written rather than Boost.Odeint because the loop must own event location on the dense
+// output, exact output times, non-finite diagnostics and stop reasons, and because it is faster:
+// on this machine (g++ 12 -O3, 24-state test system of bench/bench_integrators.cpp) one RK4 step
+// measured 273 ns vs 298 ns for odeint runge_kutta4 (std::array) and 307 ns (Eigen), and a DP45 run
+// at rtol = atol = 1e-9 cost 28.5 µs vs 32.9 µs for odeint's controlled dopri5 (std::array, the
+// same number of evaluations to within 2 %) — i.e. 0.59 µs vs 0.69 µs per evaluation-normalised
+// step.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "prps/math/types.hpp"
+#include "prps/sim/dopri5.hpp"
+#include "prps/sim/events.hpp"
+#include "prps/sim/rk4.hpp"
+
+namespace prps::sim {
+
+/// Integration method.
+enum class Method {
+  kRk4,             ///< classical RK4 at a fixed step (shortened to land on output/end times)
+  kDormandPrince45  ///< adaptive Dormand–Prince 5(4) with FSAL, PI control and dense output
+};
+
+/// Run control of integrate(). Times in seconds.
+struct IntegratorSettings {
+  Method method = Method::kDormandPrince45;
+  double step_s = 0.01;         ///< RK4 fixed step; DP45 initial step (0 = automatic)
+  double rel_tol = 1e-9;        ///< DP45: per component abs_tol + rel_tol * max(|y|, |y_new|)
+  double abs_tol = 1e-9;        ///< DP45 absolute tolerance
+  double min_step_s = 1e-12;    ///< DP45: a proposed step below this stops with kStepTooSmall
+  double max_step_s = 1.0;      ///< DP45 step ceiling (bounds how far an event can hide in a step)
+  long max_steps = 10'000'000;  ///< attempted steps (accepted + rejected) before kMaxSteps
+  double event_time_tol = 1e-12;  ///< event times located to |dt| <= event_time_tol max(1, |t|)
+};
+
+/// Why integrate() returned.
+enum class StopReason {
+  kEndTime,        ///< reached t_end
+  kTerminalEvent,  ///< a terminal event fired; t, y are at the located time
+  kMaxSteps,       ///< settings.max_steps attempted steps
+  kStepTooSmall,   ///< the DP45 controller wanted a step below min_step_s (or below round-off)
+  kNonFinite,      ///< NaN/Inf in the state or derivative; t, y are the last finite state
+  kObserverStop    ///< the observer returned false; t, y are those it was given
+};
+
+/// Outcome of integrate().
+template <int N>
+struct IntegrationResult {
+  StopReason reason = StopReason::kEndTime;
+  double t = 0.0;  ///< time of the returned state
+  Vec<N> y;        ///< state at t
+  long steps = 0;  ///< accepted steps
+  long rejected_steps = 0;
+  long rhs_evaluations = 0;
+  std::vector<EventHit<N>> events;  ///< located hits in time order (the terminal one last)
+  std::string message;              ///< human-readable reason, with time and component
+  int nonfinite_component = -1;     ///< for kNonFinite: offending index in y or dy/dt
+  double last_step_s = 0.0;         ///< last accepted step (a good restart step for DP45)
+};
+
+namespace detail {
+
+inline std::string format_time(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.15g", t);
+  return buf;
+}
+
+template <int N>
+int first_nonfinite(const Vec<N>& v) {
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(v[i])) return i;
+  }
+  return -1;
+}
+
+// Checks a vector that the run produced; on a non-finite entry fills the result and returns true.
+template <int N>
+bool flag_nonfinite(const Vec<N>& v, const char* what, double t, IntegrationResult<N>& result) {
+  const int i = first_nonfinite(v);
+  if (i < 0) return false;
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%g", v[i]);
+  result.reason = StopReason::kNonFinite;
+  result.nonfinite_component = i;
+  result.message = std::string("non-finite ") + what + " component " + std::to_string(i) + " (" +
+                   buf + ") at t = " + format_time(t) + " s";
+  return true;
+}
+
+template <int N>
+void validate(double t0, const Vec<N>& /*y0*/, double t_end, const IntegratorSettings& s,
+              const std::vector<Event<N>>& events, double output_interval_s) {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("prps::sim::integrate: " + what);
+  };
+  if (!std::isfinite(t0) || !std::isfinite(t_end) || t_end < t0) {
+    fail("need finite t0 <= t_end, got t0 = " + format_time(t0) +
+         ", t_end = " + format_time(t_end));
+  }
+  if (s.method == Method::kRk4 && !(s.step_s > 0.0 && std::isfinite(s.step_s))) {
+    fail("step_s must be > 0 for RK4, got " + format_time(s.step_s));
+  }
+  if (!(s.step_s >= 0.0 && std::isfinite(s.step_s))) {
+    fail("step_s must be >= 0 (0 = automatic), got " + format_time(s.step_s));
+  }
+  if (!(s.rel_tol >= 0.0) || !(s.abs_tol >= 0.0) || !(s.rel_tol + s.abs_tol > 0.0)) {
+    fail("rel_tol and abs_tol must be >= 0 and not both 0, got rel_tol = " +
+         format_time(s.rel_tol) + ", abs_tol = " + format_time(s.abs_tol));
+  }
+  if (!(s.min_step_s >= 0.0) || !(s.max_step_s > 0.0) || !(s.min_step_s <= s.max_step_s)) {
+    fail("need 0 <= min_step_s <= max_step_s and max_step_s > 0, got min_step_s = " +
+         format_time(s.min_step_s) + ", max_step_s = " + format_time(s.max_step_s));
+  }
+  if (s.max_steps < 0) fail("max_steps must be >= 0, got " + std::to_string(s.max_steps));
+  if (!(s.event_time_tol > 0.0)) fail("event_time_tol must be > 0");
+  if (!(output_interval_s >= 0.0) || !std::isfinite(output_interval_s)) {
+    fail("output_interval_s must be >= 0 (0 = no grid), got " + format_time(output_interval_s));
+  }
+  for (const Event<N>& e : events) {
+    if (!e.g) fail("event '" + e.name + "' has no function g");
+    if (e.direction < -1 || e.direction > 1) {
+      fail("event '" + e.name + "' direction must be -1, 0 or +1, got " +
+           std::to_string(e.direction));
+    }
+  }
+}
+
+// Everything that happens between steps, shared by the methods: event detection and location,
+// output on the grid t0 + k dt, observer calls, and the bookkeeping of the result.
+template <int N, class Observer>
+class RunMonitor {
+ public:
+  RunMonitor(const std::vector<Event<N>>& events, double t0, double t_end, double output_interval_s,
+             double event_time_tol, Observer& observer, IntegrationResult<N>& result)
+      : events_(events),
+        t0_(t0),
+        t_end_(t_end),
+        dt_out_(output_interval_s),
+        event_time_tol_(event_time_tol),
+        observer_(observer),
+        result_(result) {
+    g_prev_.resize(events.size());
+    pending_.resize(events.size());
+    order_.resize(events.size());
+    result_.events.reserve(std::min<std::size_t>(events.size() * 4, 64));
+    advance_output();
+  }
+
+  // Evaluates the events at the start and calls the observer at t0; true = stop.
+  bool start(double t0, const Vec<N>& y0) {
+    for (std::size_t i = 0; i < events_.size(); ++i) g_prev_[i] = events_[i].g(t0, y0);
+    return !observe(t0, y0);
+  }
+
+  // Next time on the output grid strictly before t_end (t_end itself is the final call).
+  double next_output_time() const { return next_out_; }
+
+  // After an accepted step from t_old to t_new; interp(t, out) evaluates the step's interpolant.
+  // Locates events, emits grid points and hits in time order; true = the run stops here.
+  template <class Interp>
+  bool after_step(double t_old, double t_new, const Vec<N>& y_new, Interp& interp) {
+    // Detect crossings over the step and locate each on the interpolant
+    int n_hits = 0;
+    for (std::size_t i = 0; i < events_.size(); ++i) {
+      const Event<N>& ev = events_[i];
+      const double g0 = g_prev_[i];
+      const double g1 = ev.g(t_new, y_new);
+      g_prev_[i] = g1;
+      if (!is_crossing(g0, g1, ev.direction)) continue;
+      Pending& p = pending_[static_cast<std::size_t>(n_hits)];
+      p.index = static_cast<int>(i);
+      if (g1 == 0.0) {
+        p.t = t_new;
+        p.y = y_new;
+      } else {
+        auto g_of_t = [&](double t) {
+          interp(t, scratch_);
+          return ev.g(t, scratch_);
+        };
+        const double tol = event_time_tol_ * std::max(1.0, std::fabs(t_new));
+        p.t = find_root_brent(g_of_t, t_old, t_new, g0, g1, tol);
+        if (p.t == t_new) {
+          p.y = y_new;
+        } else {
+          interp(p.t, p.y);
+        }
+      }
+      order_[static_cast<std::size_t>(n_hits)] = n_hits;
+      ++n_hits;
+    }
+    // Earliest first (ties by event index, which is the detection order): insertion sort
+    for (int a = 1; a < n_hits; ++a) {
+      const int key = order_[static_cast<std::size_t>(a)];
+      int b = a - 1;
+      while (b >= 0 && pending_[static_cast<std::size_t>(order_[static_cast<std::size_t>(b)])].t >
+                           pending_[static_cast<std::size_t>(key)].t) {
+        order_[static_cast<std::size_t>(b + 1)] = order_[static_cast<std::size_t>(b)];
+        --b;
+      }
+      order_[static_cast<std::size_t>(b + 1)] = key;
+    }
+    // Hits up to and including the first terminal one are kept; the step ends there
+    double t_stop = t_new;
+    int n_keep = n_hits;
+    for (int j = 0; j < n_hits; ++j) {
+      const Pending& p = pending_[static_cast<std::size_t>(order_[static_cast<std::size_t>(j)])];
+      if (events_[static_cast<std::size_t>(p.index)].terminal) {
+        t_stop = p.t;
+        n_keep = j + 1;
+        break;
+      }
+    }
+    // Emit grid points and hits in time order (a grid point at a hit's time comes first)
+    int j = 0;
+    while (true) {
+      const double t_hit =
+          j < n_keep ? pending_[static_cast<std::size_t>(order_[static_cast<std::size_t>(j)])].t
+                     : std::numeric_limits<double>::infinity();
+      if (next_out_ <= t_stop && next_out_ <= t_hit) {
+        const double t_out = next_out_;
+        advance_output();
+        if (t_out == t_new) {
+          if (!observe(t_out, y_new)) return true;
+        } else {
+          interp(t_out, scratch_);
+          if (!observe(t_out, scratch_)) return true;
+        }
+      } else if (j < n_keep) {
+        const Pending& p = pending_[static_cast<std::size_t>(order_[static_cast<std::size_t>(j)])];
+        const Event<N>& ev = events_[static_cast<std::size_t>(p.index)];
+        result_.events.push_back(EventHit<N>{ev.name, p.index, p.t, p.y});
+        if (ev.terminal) {
+          // The terminal event is the stop reason whatever the observer answers
+          observe(p.t, p.y);
+          result_.reason = StopReason::kTerminalEvent;
+          result_.message = "terminal event '" + ev.name + "' at t = " + format_time(p.t) + " s";
+          result_.t = p.t;
+          result_.y = p.y;
+          return true;
+        }
+        if (!observe(p.t, p.y)) return true;
+        ++j;
+      } else {
+        break;
+      }
+    }
+    return false;
+  }
+
+  // Final observer call (skipped when the observer has just seen this time).
+  void finish(double t, const Vec<N>& y) {
+    if (t != last_observed_t_) observe(t, y);
+  }
+
+ private:
+  struct Pending {
+    int index = -1;
+    double t = 0.0;
+    Vec<N> y;
+  };
+
+  // Calls the observer; when it asks to stop, records (t, y) and kObserverStop.
+  bool observe(double t, const Vec<N>& y) {
+    last_observed_t_ = t;
+    bool go_on = true;
+    if constexpr (std::is_void_v<decltype(observer_(t, y))>) {
+      observer_(t, y);
+    } else {
+      go_on = static_cast<bool>(observer_(t, y));
+    }
+    if (!go_on) {
+      result_.reason = StopReason::kObserverStop;
+      result_.message = "observer stopped the run at t = " + format_time(t) + " s";
+      result_.t = t;
+      result_.y = y;
+    }
+    return go_on;
+  }
+
+  void advance_output() {
+    next_out_ = std::numeric_limits<double>::infinity();
+    if (dt_out_ <= 0.0) return;
+    ++k_out_;
+    const double t = t0_ + static_cast<double>(k_out_) * dt_out_;
+    // Grid points within round-off of t_end merge into the final call at t_end
+    if (t < t_end_ - 1e-9 * dt_out_) next_out_ = t;
+  }
+
+  const std::vector<Event<N>>& events_;
+  double t0_, t_end_, dt_out_, event_time_tol_;
+  Observer& observer_;
+  IntegrationResult<N>& result_;
+  std::vector<double> g_prev_;
+  std::vector<Pending> pending_;
+  std::vector<int> order_;
+  Vec<N> scratch_;
+  long k_out_ = 0;
+  double next_out_ = std::numeric_limits<double>::infinity();
+  double last_observed_t_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Classical RK4 at a fixed step, shortened to land exactly on grid points and t_end.
+template <int N, class Rhs, class Monitor>
+void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings& s,
+             Monitor& monitor, IntegrationResult<N>& result) {
+  Rk4Workspace<N> ws;
+  Vec<N> k1, k_new, y_new;
+  f(t, y, k1);
+  if (flag_nonfinite(k1, "derivative", t, result)) {
+    result.t = t;
+    result.y = y;
+    monitor.finish(t, y);
+    return;
+  }
+  while (t < t_end) {
+    if (result.steps >= s.max_steps) {
+      result.reason = StopReason::kMaxSteps;
+      result.message =
+          "max_steps = " + std::to_string(s.max_steps) + " reached at t = " + format_time(t) + " s";
+      break;
+    }
+    // Step, shortened to the next grid point or t_end when that is within (1 + 1e-8) h
+    const double target = std::min(monitor.next_output_time(), t_end);
+    double h = s.step_s;
+    const bool lands = target - t <= h * (1.0 + 1e-8);
+    if (lands) h = target - t;
+    rk4_step_from_derivative(f, t, y, k1, h, y_new, ws);
+    const double t_new = lands ? target : t + h;
+    f(t_new, y_new, k_new);
+    // Non-finite values: report the first stage that produced one
+    if (!y_new.allFinite() || !k_new.allFinite()) {
+      if (!flag_nonfinite(ws.k2, "derivative", t + 0.5 * h, result) &&
+          !flag_nonfinite(ws.k3, "derivative", t + 0.5 * h, result) &&
+          !flag_nonfinite(ws.k4, "derivative", t + h, result) &&
+          !flag_nonfinite(y_new, "state", t_new, result)) {
+        flag_nonfinite(k_new, "derivative", t_new, result);
+      }
+      break;
+    }
+    ++result.steps;
+    result.last_step_s = h;
+    // Events and grid points on the cubic Hermite interpolant of the step
+    auto interp = [&](double tq, Vec<N>& out) {
+      hermite_interpolate(y, k1, y_new, k_new, h, (tq - t) / h, out);
+    };
+    const bool stop = monitor.after_step(t, t_new, y_new, interp);
+    t = t_new;
+    y = y_new;
+    k1 = k_new;
+    if (stop) return;
+  }
+  result.t = t;
+  result.y = y;
+  monitor.finish(t, y);
+}
+
+// Adaptive Dormand–Prince 5(4) with FSAL, PI step control and dense output (DOPRI5 logic).
+template <int N, class Rhs, class Monitor>
+void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings& s,
+                Monitor& monitor, IntegrationResult<N>& result) {
+  constexpr double uround = std::numeric_limits<double>::epsilon();
+  Dopri5Workspace<N> ws;
+  Vec<N> k1;
+  f(t, y, k1);
+  if (flag_nonfinite(k1, "derivative", t, result)) {
+    result.t = t;
+    result.y = y;
+    monitor.finish(t, y);
+    return;
+  }
+  // Initial step: given, or estimated from the first derivatives
+  double h = s.step_s > 0.0 ? s.step_s
+                            : dopri5_initial_step(f, t, y, k1, s.rel_tol, s.abs_tol, s.max_step_s,
+                                                  ws.y_stage, ws.k2);
+  h = std::min(h, s.max_step_s);
+  double facold = 1e-4;
+  bool rejected_last = false;
+  while (t < t_end) {
+    if (result.steps + result.rejected_steps >= s.max_steps) {
+      result.reason = StopReason::kMaxSteps;
+      result.message =
+          "max_steps = " + std::to_string(s.max_steps) + " reached at t = " + format_time(t) + " s";
+      break;
+    }
+    if (h < s.min_step_s || 0.1 * h <= std::fabs(t) * uround) {
+      result.reason = StopReason::kStepTooSmall;
+      result.message = "step size " + format_time(h) +
+                       " s below min_step_s = " + format_time(s.min_step_s) +
+                       " s at t = " + format_time(t) + " s";
+      break;
+    }
+    // Stretch or shorten the last step to land on t_end
+    const bool last = t + 1.01 * h >= t_end;
+    if (last) h = t_end - t;
+    dopri5_step(f, t, y, k1, h, ws);
+    const double err = dopri5_error_norm(y, ws.y_new, ws.err, s.rel_tol, s.abs_tol);
+    // Non-finite values: report the first stage that produced one (else just an oversized step)
+    if (!std::isfinite(err) || !ws.y_new.allFinite() || !ws.k7.allFinite()) {
+      using namespace dopri5;
+      if (flag_nonfinite(ws.k2, "derivative", t + c2 * h, result) ||
+          flag_nonfinite(ws.k3, "derivative", t + c3 * h, result) ||
+          flag_nonfinite(ws.k4, "derivative", t + c4 * h, result) ||
+          flag_nonfinite(ws.k5, "derivative", t + c5 * h, result) ||
+          flag_nonfinite(ws.k6, "derivative", t + h, result) ||
+          flag_nonfinite(ws.y_new, "state", t + h, result) ||
+          flag_nonfinite(ws.k7, "derivative", t + h, result)) {
+        break;
+      }
+    }
+    if (err <= 1.0) {
+      // Accepted: events and grid points on the dense output, prepared only when needed
+      ++result.steps;
+      result.last_step_s = h;
+      facold = std::max(err, 1e-4);
+      const double t_new = last ? t_end : t + h;
+      bool dense_ready = false;
+      auto interp = [&](double tq, Vec<N>& out) {
+        if (!dense_ready) {
+          dopri5_prepare_dense(y, k1, h, ws);
+          dense_ready = true;
+        }
+        ws.dense.eval((tq - t) / h, out);
+      };
+      const bool stop = monitor.after_step(t, t_new, ws.y_new, interp);
+      const double factor = dopri5_step_factor(err, facold);
+      t = t_new;
+      y = ws.y_new;
+      k1 = ws.k7;
+      if (stop) return;
+      // Next step: no growth right after a rejection
+      double h_new = std::min(h * factor, s.max_step_s);
+      if (rejected_last) h_new = std::min(h_new, h);
+      rejected_last = false;
+      h = h_new;
+    } else {
+      // Rejected: shrink (no FSAL reuse, k1 still holds f(t, y))
+      ++result.rejected_steps;
+      h *= dopri5_reject_factor(err);
+      rejected_last = true;
+    }
+  }
+  result.t = t;
+  result.y = y;
+  monitor.finish(t, y);
+}
+
+}  // namespace detail
+
+/// Integrates y' = rhs(t, y) from (t0, y0) to t_end.
+///  - rhs: void(double t, const Vec<N>& y, Vec<N>& dydt); exceptions propagate unchanged.
+///  - events: located on the step interpolant (DP45 dense output, RK4 cubic Hermite); terminal
+///    ones stop the run at the located time, others are recorded and the run goes on.
+///  - observer: bool(double t, const Vec<N>& y) (or void); called at t0, at every grid time
+///    t0 + k output_interval_s < t_end exactly (0 = no grid), at each event hit and at the final
+///    time; returning false stops the run with kObserverStop.
+/// Throws std::invalid_argument on invalid settings; never allocates per step.
+template <int N, class Rhs, class Observer>
+IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,
+                               const IntegratorSettings& settings,
+                               const std::vector<Event<N>>& events, double output_interval_s,
+                               Observer&& observer) {
+  detail::validate(t0, y0, t_end, settings, events, output_interval_s);
+  IntegrationResult<N> result;
+  result.t = t0;
+  result.y = y0;
+  result.message = "reached t_end = " + detail::format_time(t_end) + " s";
+  // Count evaluations without touching the caller's functor
+  auto f = [&rhs, &result](double t, const Vec<N>& y, Vec<N>& dydt) {
+    ++result.rhs_evaluations;
+    rhs(t, y, dydt);
+  };
+  detail::RunMonitor<N, std::remove_reference_t<Observer>> monitor(
+      events, t0, t_end, output_interval_s, settings.event_time_tol, observer, result);
+  if (detail::flag_nonfinite(y0, "initial state", t0, result)) return result;
+  if (monitor.start(t0, y0)) return result;
+  if (settings.method == Method::kRk4) {
+    detail::run_rk4(f, t0, y0, t_end, settings, monitor, result);
+  } else {
+    detail::run_dopri5(f, t0, y0, t_end, settings, monitor, result);
+  }
+  return result;
+}
+
+/// integrate() without an observer.
+template <int N, class Rhs>
+IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,
+                               const IntegratorSettings& settings,
+                               const std::vector<Event<N>>& events = {}) {
+  return integrate(std::forward<Rhs>(rhs), t0, y0, t_end, settings, events, 0.0,
+                   [](double, const Vec<N>&) { return true; });
+}
+
+}  // namespace prps::sim

@@ -1,0 +1,227 @@
+// Physics properties of the PRPS equations of motion in vacuum: free fall, energy and angular
+// momentum conservation, and the riser's spring period (issue 2, item 7).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "prps/io/scenario.hpp"
+#include "prps/sim/integrator.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
+#include "test_support.hpp"
+
+namespace prps::system {
+namespace {
+
+io::Scenario vacuum_check() {
+  return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/vacuum_check.toml");
+}
+
+// The straight system at rest, all bodies aligned, payload CG at 1000 m.
+void straight_state(const PrpsParams& p, double length_m, double tilt_rad, QVec& q, UVec& u) {
+  q.setZero();
+  u.setZero();
+  q[kThetaPay] = tilt_rad;
+  q[kX0] = 1000.0;
+  q[kLRiser] = length_m;
+  (void)p;
+}
+
+TEST(PrpsDynamics, BodiesWithoutRelativeMotionFallTogetherAtG) {
+  PrpsParams p = test::srb_params();
+  const PrpsModel model(p);
+  Workspace ws;
+  QVec q;
+  UVec u;
+  for (double tilt : {0.0, 0.35, -1.2}) {
+    straight_state(p, p.riser.unstretched_length_m, tilt, q, u);
+    u[kX0] = -60.0;
+    u[kY0] = 3.0;
+    evaluate(model, 0.0, q, u, ws);
+    UVec expected = UVec::Zero();
+    expected[kX0] = -p.environment.gravity_m_per_s2;
+    EXPECT_LT((ws.udot - expected).norm(), 1e-11) << "tilt " << tilt;
+    EXPECT_EQ(ws.riser_tension_N, 0.0);
+  }
+}
+
+TEST(PrpsDynamics, FreeFallTrajectoryIsParabolic) {
+  const PrpsParams p = test::srb_params();
+  const PrpsModel model(p);
+  QVec q;
+  UVec u;
+  straight_state(p, p.riser.unstretched_length_m, 0.4, q, u);
+  u[kX0] = -60.0;
+  sim::IntegratorSettings s;
+  s.rel_tol = 1e-11;
+  s.abs_tol = 1e-11;
+  sim::RunSettings run{5.0, 0.1, true};
+  const sim::RunResult r = sim::simulate(model, q, u, s, run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const double g = p.environment.gravity_m_per_s2, t = r.t_final_s;
+  EXPECT_NEAR(r.q_final[kX0], 1000.0 - 60.0 * t - 0.5 * g * t * t, 1e-8);
+  EXPECT_NEAR(r.u_final[kX0], -60.0 - g * t, 1e-9);
+  EXPECT_NEAR(r.q_final[kThetaPay], 0.4, 1e-12);
+  EXPECT_NEAR(r.q_final[kLRiser], p.riser.unstretched_length_m, 1e-9);  // round-off only
+}
+
+// Energy with the damper off over 100 s with the adaptive integrator. The riser of vacuum_check
+// weighs 1e-6 kg, so the work of its Idot*omega term (Eq. 3) is negligible. Measured drift at
+// rel_tol = abs_tol = 1e-10: max |E - E0| / E_kinetic,0 = 2.1e-10 over 100 s; the bound keeps 10x.
+TEST(PrpsDynamics, EnergyIsConservedWithoutDamping) {
+  io::Scenario sc = vacuum_check();
+  sc.params.riser.damping_N_s_per_m = 0.0;
+  sc.run.end_time_s = 100.0;
+  sc.run.output_interval_s = 0.5;
+  sc.run.stop_at_ground = false;
+  sc.integrator.rel_tol = 1e-10;
+  sc.integrator.abs_tol = 1e-10;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const auto& h = r.history;
+  const std::size_t ke = h.index("energy_kinetic"), pe = h.index("energy_potential");
+  const double e0 = h.at(0, ke) + h.at(0, pe), scale = h.at(0, ke);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    worst = std::max(worst, std::abs(h.at(i, ke) + h.at(i, pe) - e0) / scale);
+  }
+  RecordProperty("relative_energy_drift", fmt::format("{:.3e}", worst));
+  EXPECT_LT(worst, 2e-9);
+  EXPECT_NEAR(h.at(h.rows() - 1, 0), 100.0, 1e-12);
+}
+
+TEST(PrpsDynamics, AngularMomentumAboutTheSystemCgIsConserved) {
+  io::Scenario sc = vacuum_check();  // damper on: internal forces only
+  const PrpsModel model(sc.params);
+  Workspace ws;
+  sim::IntegratorSettings s = sc.integrator;
+  s.rel_tol = 1e-11;
+  s.abs_tol = 1e-11;
+  YVec y0;
+  y0 << sc.q0, sc.u0;
+  evaluate(model, 0.0, sc.q0, sc.u0, ws);
+  const Vec3 h0 = momentum(ws).angular_about_cm_N;
+  const Vec3 p0 = momentum(ws).linear_N;
+  double worst = 0.0;
+  auto rhs = [&](double t, const YVec& y, YVec& dy) { derivatives(model, t, y, dy, ws); };
+  Workspace wo;
+  auto observer = [&](double t, const YVec& y) {
+    evaluate(model, t, y.head<kNq>(), y.tail<kNu>(), wo);
+    const Momentum m = momentum(wo);
+    worst = std::max(worst, (m.angular_about_cm_N - h0).norm() / h0.norm());
+    // Linear momentum changes only by the weight (all mass is weighed in vacuum).
+    const double weight = (model.params().payload.mass_kg + model.params().riser.mass_kg +
+                           model.params().parachute.mass_kg) * model.params().environment.gravity_m_per_s2;
+    EXPECT_LT((m.linear_N - p0 - Vec3(-weight * t, 0, 0)).norm(), 1e-6 * p0.norm());
+    return true;
+  };
+  const auto r = sim::integrate(rhs, 0.0, y0, 10.0, s, {}, 0.1, observer);
+  ASSERT_EQ(r.reason, sim::StopReason::kEndTime) << r.message;
+  EXPECT_GT(h0.norm(), 1e5);
+  EXPECT_LT(worst, 1e-7);
+}
+
+// Time for the stretched riser of the straight system released at rest in vacuum to return to
+// its unstretched length, and the period of the two-way spring.
+double reduced_mass(const PrpsParams& p) {
+  const double m1 = p.payload.mass_kg, m3 = p.parachute.mass_kg;
+  return m1 * m3 / (m1 + m3);
+}
+
+TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
+  PrpsParams p = test::srb_params();
+  p.riser.mass_kg = 1e-6;
+  p.riser.damping_N_s_per_m = 0.0;
+  const PrpsModel model(p);
+  QVec q;
+  UVec u;
+  straight_state(p, p.riser.unstretched_length_m + 0.05, 0.0, q, u);
+  YVec y0;
+  y0 << q, u;
+  Workspace ws;
+  auto rhs = [&](double t, const YVec& y, YVec& dy) { derivatives(model, t, y, dy, ws); };
+  sim::IntegratorSettings s;
+  s.rel_tol = 1e-12;
+  s.abs_tol = 1e-12;
+  s.max_step_s = 1e-3;
+  const double L0 = p.riser.unstretched_length_m;
+  std::vector<sim::Event<kNy>> events{
+      {"slack", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, -1, true}};
+  const auto r = sim::integrate(rhs, 0.0, y0, 1.0, s, events);
+  ASSERT_EQ(r.reason, sim::StopReason::kTerminalEvent) << r.message;
+  const double quarter = 0.5 * std::numbers::pi * std::sqrt(reduced_mass(p) / p.riser.stiffness_N_per_m);
+  EXPECT_NEAR(r.t, quarter, 1e-9 * quarter + 1e-12);
+}
+
+TEST(PrpsDynamics, TwoWaySpringOscillatesAtItsNaturalFrequency) {
+  PrpsParams p = test::srb_params();
+  p.riser.mass_kg = 1e-6;
+  p.riser.damping_N_s_per_m = 0.0;
+  p.riser.law = models::RiserLaw::kLinearTwoWay;
+  const PrpsModel model(p);
+  QVec q;
+  UVec u;
+  straight_state(p, p.riser.unstretched_length_m - 0.03, 0.0, q, u);  // compressed: pushes
+  YVec y0;
+  y0 << q, u;
+  Workspace ws;
+  auto rhs = [&](double t, const YVec& y, YVec& dy) { derivatives(model, t, y, dy, ws); };
+  sim::IntegratorSettings s;
+  s.rel_tol = 1e-12;
+  s.abs_tol = 1e-12;
+  s.max_step_s = 1e-3;
+  const double L0 = p.riser.unstretched_length_m;
+  std::vector<sim::Event<kNy>> events{
+      {"rising", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, +1, false}};
+  const auto r = sim::integrate(rhs, 0.0, y0, 0.5, s, events);
+  ASSERT_GE(r.events.size(), 3u);
+  const double omega = std::sqrt(p.riser.stiffness_N_per_m / reduced_mass(p));
+  const double period = 2.0 * std::numbers::pi / omega;
+  EXPECT_NEAR(r.events[0].t, 0.25 * period, 1e-9 * period);
+  EXPECT_NEAR(r.events[2].t - r.events[1].t, period, 1e-9 * period);
+  // The tension-only riser, compressed, stays slack: nothing happens.
+  p.riser.law = models::RiserLaw::kTensionOnly;
+  const PrpsModel slack(p);
+  evaluate(slack, 0.0, q, u, ws);
+  EXPECT_EQ(ws.riser_tension_N, 0.0);
+}
+
+TEST(PrpsDynamics, RigidRiserHoldsItsLengthAndReportsTheConstraintTension) {
+  io::Scenario sc = vacuum_check();
+  sc.params.riser.law = models::RiserLaw::kRigid;
+  sc.run.end_time_s = 3.0;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  EXPECT_EQ(r.q_final[kLRiser], sc.q0[kLRiser]);
+  EXPECT_EQ(r.u_final[kLRiser], 0.0);
+  // Swinging bodies pull on the riser: the constraint tension is positive somewhere.
+  const std::size_t ten = r.history.index("riser_tension");
+  double max_tension = 0.0;
+  for (std::size_t i = 0; i < r.history.rows(); ++i) max_tension = std::max(max_tension, r.history.at(i, ten));
+  EXPECT_GT(max_tension, 0.0);
+}
+
+TEST(PrpsDynamics, PayloadEulerSingularityStopsWithAClearMessage) {
+  const PrpsModel model(test::srb_params());
+  Workspace ws;
+  QVec q;
+  UVec u;
+  straight_state(model.params(), 20.1, 0.0, q, u);
+  q[kPsiPay] = 0.5 * std::numbers::pi;
+  try {
+    evaluate(model, 1.5, q, u, ws);
+    FAIL() << "expected a DynamicsError";
+  } catch (const DynamicsError& e) {
+    EXPECT_NE(std::string(e.what()).find("singularity"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("psi_pay"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("t = 1.5"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace prps::system
