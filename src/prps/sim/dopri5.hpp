@@ -69,22 +69,26 @@ template <int N, class Rhs>
 void dopri5_step(Rhs& rhs, double t, const Vec<N>& y, const Vec<N>& k1, double h,
                  Dopri5Workspace<N>& ws) {
   using namespace dopri5;
-  // Stages 2..6
+  // Stages 2..6 (coefficients premultiplied by h: one product per term)
   ws.y_stage.noalias() = y + (h * a21) * k1;
   rhs(t + c2 * h, ws.y_stage, ws.k2);
-  ws.y_stage.noalias() = y + h * (a31 * k1 + a32 * ws.k2);
+  ws.y_stage.noalias() = y + (h * a31) * k1 + (h * a32) * ws.k2;
   rhs(t + c3 * h, ws.y_stage, ws.k3);
-  ws.y_stage.noalias() = y + h * (a41 * k1 + a42 * ws.k2 + a43 * ws.k3);
+  ws.y_stage.noalias() = y + (h * a41) * k1 + (h * a42) * ws.k2 + (h * a43) * ws.k3;
   rhs(t + c4 * h, ws.y_stage, ws.k4);
-  ws.y_stage.noalias() = y + h * (a51 * k1 + a52 * ws.k2 + a53 * ws.k3 + a54 * ws.k4);
+  ws.y_stage.noalias() =
+      y + (h * a51) * k1 + (h * a52) * ws.k2 + (h * a53) * ws.k3 + (h * a54) * ws.k4;
   rhs(t + c5 * h, ws.y_stage, ws.k5);
-  ws.y_stage.noalias() = y + h * (a61 * k1 + a62 * ws.k2 + a63 * ws.k3 + a64 * ws.k4 + a65 * ws.k5);
+  ws.y_stage.noalias() = y + (h * a61) * k1 + (h * a62) * ws.k2 + (h * a63) * ws.k3 +
+                         (h * a64) * ws.k4 + (h * a65) * ws.k5;
   rhs(t + h, ws.y_stage, ws.k6);
   // 5th-order solution and the FSAL stage at the new point
-  ws.y_new.noalias() = y + h * (a71 * k1 + a73 * ws.k3 + a74 * ws.k4 + a75 * ws.k5 + a76 * ws.k6);
+  ws.y_new.noalias() = y + (h * a71) * k1 + (h * a73) * ws.k3 + (h * a74) * ws.k4 +
+                       (h * a75) * ws.k5 + (h * a76) * ws.k6;
   rhs(t + h, ws.y_new, ws.k7);
   // Embedded error estimate
-  ws.err.noalias() = h * (e1 * k1 + e3 * ws.k3 + e4 * ws.k4 + e5 * ws.k5 + e6 * ws.k6 + e7 * ws.k7);
+  ws.err.noalias() = (h * e1) * k1 + (h * e3) * ws.k3 + (h * e4) * ws.k4 + (h * e5) * ws.k5 +
+                     (h * e6) * ws.k6 + (h * e7) * ws.k7;
 }
 
 /// RMS of err_i / (abs_tol + rel_tol * max(|y_i|, |y_new_i|)); a step is accepted when <= 1.
@@ -107,20 +111,29 @@ void dopri5_prepare_dense(const Vec<N>& y, const Vec<N>& k1, double h, Dopri5Wor
   d.r5.noalias() = h * (d1 * k1 + d3 * ws.k3 + d4 * ws.k4 + d5 * ws.k5 + d6 * ws.k6 + d7 * ws.k7);
 }
 
-/// Step-size factor h_new / h after a step with error norm err (PI controller with limits).
-/// facold is the error norm of the last accepted step (1e-4 before the first).
-inline double dopri5_step_factor(double err, double facold) {
-  using namespace dopri5;
-  const double fac11 = std::pow(err, kExpo1);
-  const double fac = fac11 / std::pow(facold, kBeta) / kSafety;
-  return 1.0 / std::clamp(fac, 1.0 / kMaxFactor, 1.0 / kMinFactor);
-}
+/// PI step-size controller of DOPRI5 (Lund stabilisation), in logarithms: one log and one exp
+/// per step instead of two powers. Holds log of the last accepted error norm (1e-4 at start).
+class Dopri5Controller {
+ public:
+  /// h_new / h after a step with error norm err (accepted when err <= 1), limited to
+  /// [kMinFactor, kMaxFactor]; on acceptance it remembers err for the next step.
+  double factor(double err) {
+    using namespace dopri5;
+    const double log_err = std::log(err);
+    if (err <= 1.0) {
+      // fac = err^expo1 / facold^beta / safety, clamped
+      const double fac = std::exp(kExpo1 * log_err - kBeta * log_facold_) / kSafety;
+      log_facold_ = std::max(log_err, kLogMinFacold);
+      return 1.0 / std::clamp(fac, 1.0 / kMaxFactor, 1.0 / kMinFactor);
+    }
+    // Rejected: pure I control, shrink limited to kMinFactor
+    return 1.0 / std::min(1.0 / kMinFactor, std::exp(kExpo1 * log_err) / kSafety);
+  }
 
-/// Step-size factor after a rejected step (pure I control, shrink limited to kMinFactor).
-inline double dopri5_reject_factor(double err) {
-  using namespace dopri5;
-  return 1.0 / std::min(1.0 / kMinFactor, std::pow(err, kExpo1) / kSafety);
-}
+ private:
+  static constexpr double kLogMinFacold = -9.2103403719761836;  // log(1e-4)
+  double log_facold_ = kLogMinFacold;
+};
 
 /// Starting step guess (Hairer–Nørsett–Wanner II.4, algorithm of DOPRI5's HINIT); one evaluation.
 /// f0 = f(t, y); y_tmp and f_tmp are scratch.

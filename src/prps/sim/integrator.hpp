@@ -116,9 +116,9 @@ void validate(double t0, const Vec<N>& /*y0*/, double t_end, const IntegratorSet
   if (!(s.step_s >= 0.0 && std::isfinite(s.step_s))) {
     fail("step_s must be >= 0 (0 = automatic), got " + format_time(s.step_s));
   }
-  if (!(s.rel_tol >= 0.0) || !(s.abs_tol >= 0.0) || !(s.rel_tol + s.abs_tol > 0.0)) {
-    fail("rel_tol and abs_tol must be >= 0 and not both 0, got rel_tol = " +
-         format_time(s.rel_tol) + ", abs_tol = " + format_time(s.abs_tol));
+  if (s.method == Method::kDormandPrince45 && !(s.rel_tol >= 0.0 && s.abs_tol > 0.0)) {
+    fail("DP45 needs rel_tol >= 0 and abs_tol > 0, got rel_tol = " + format_time(s.rel_tol) +
+         ", abs_tol = " + format_time(s.abs_tol));
   }
   if (!(s.min_step_s >= 0.0) || !(s.max_step_s > 0.0) || !(s.min_step_s <= s.max_step_s)) {
     fail("need 0 <= min_step_s <= max_step_s and max_step_s > 0, got min_step_s = " +
@@ -340,15 +340,16 @@ void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings&
     rk4_step_from_derivative(f, t, y, k1, h, y_new, ws);
     const double t_new = lands ? target : t + h;
     f(t_new, y_new, k_new);
-    // Non-finite values: report the first stage that produced one
-    if (!y_new.allFinite() || !k_new.allFinite()) {
-      if (!flag_nonfinite(ws.k2, "derivative", t + 0.5 * h, result) &&
-          !flag_nonfinite(ws.k3, "derivative", t + 0.5 * h, result) &&
-          !flag_nonfinite(ws.k4, "derivative", t + h, result) &&
-          !flag_nonfinite(y_new, "state", t_new, result)) {
-        flag_nonfinite(k_new, "derivative", t_new, result);
+    // Non-finite values: report the first stage that produced one (cheap gate: the sums; a
+    // finite overflow of a sum only costs the search)
+    if (!std::isfinite(y_new.sum() + k_new.sum())) {
+      if (flag_nonfinite(ws.k2, "derivative", t + 0.5 * h, result) ||
+          flag_nonfinite(ws.k3, "derivative", t + 0.5 * h, result) ||
+          flag_nonfinite(ws.k4, "derivative", t + h, result) ||
+          flag_nonfinite(y_new, "state", t_new, result) ||
+          flag_nonfinite(k_new, "derivative", t_new, result)) {
+        break;
       }
-      break;
     }
     ++result.steps;
     result.last_step_s = h;
@@ -386,7 +387,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
                             : dopri5_initial_step(f, t, y, k1, s.rel_tol, s.abs_tol, s.max_step_s,
                                                   ws.y_stage, ws.k2);
   h = std::min(h, s.max_step_s);
-  double facold = 1e-4;
+  Dopri5Controller controller;
   bool rejected_last = false;
   while (t < t_end) {
     if (result.steps + result.rejected_steps >= s.max_steps) {
@@ -407,8 +408,9 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
     if (last) h = t_end - t;
     dopri5_step(f, t, y, k1, h, ws);
     const double err = dopri5_error_norm(y, ws.y_new, ws.err, s.rel_tol, s.abs_tol);
-    // Non-finite values: report the first stage that produced one (else just an oversized step)
-    if (!std::isfinite(err) || !ws.y_new.allFinite() || !ws.k7.allFinite()) {
+    // Non-finite values: report the first stage that produced one (else just an oversized step).
+    // Cheap gate: a NaN/Inf in k7 or y_new makes err or the sum of y_new non-finite.
+    if (!std::isfinite(err) || !std::isfinite(ws.y_new.sum())) {
       using namespace dopri5;
       if (flag_nonfinite(ws.k2, "derivative", t + c2 * h, result) ||
           flag_nonfinite(ws.k3, "derivative", t + c3 * h, result) ||
@@ -424,7 +426,6 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
       // Accepted: events and grid points on the dense output, prepared only when needed
       ++result.steps;
       result.last_step_s = h;
-      facold = std::max(err, 1e-4);
       const double t_new = last ? t_end : t + h;
       bool dense_ready = false;
       auto interp = [&](double tq, Vec<N>& out) {
@@ -435,7 +436,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
         ws.dense.eval((tq - t) / h, out);
       };
       const bool stop = monitor.after_step(t, t_new, ws.y_new, interp);
-      const double factor = dopri5_step_factor(err, facold);
+      const double factor = controller.factor(err);
       t = t_new;
       y = ws.y_new;
       k1 = ws.k7;
@@ -448,7 +449,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
     } else {
       // Rejected: shrink (no FSAL reuse, k1 still holds f(t, y))
       ++result.rejected_steps;
-      h *= dopri5_reject_factor(err);
+      h *= controller.factor(err);
       rejected_last = true;
     }
   }

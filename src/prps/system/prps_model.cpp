@@ -131,13 +131,18 @@ void kinematic_equations(double t, const QVec& q, const UVec& u, Workspace& ws) 
 
 }  // namespace
 
-void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
+void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
   const PrpsParams& p = model.params();
   kinematic_equations(t, q, u, ws);
   update_mass_properties(p, q, u, ws);
   update_geometry(p, ws);
   multibody::evaluate_chain<kNu, kNb>(model.topology(), ws.geometry, q, u, ws.kin);
   compute_loads(p, q, u, ws);
+}
+
+void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
+  const PrpsParams& p = model.params();
+  prepare(model, t, q, u, ws);
   multibody::assemble_mass_matrix<kNu, kNb>(ws.kin, ws.inertia, ws.kane.mass_matrix);
   multibody::assemble_rhs<kNu, kNb>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
   if (p.riser.law == models::RiserLaw::kRigid) {

@@ -85,6 +85,11 @@ class PrpsModel {
 /// the elastic length (Eqs. 5, 16), spherical Y-X-Z parachute joint (Eq. 6).
 multibody::ChainTopology<kNu, kNb> make_prps_topology();
 
+/// Everything but the dynamics at (t, q, u): kinematic equations (ws.qdot), mass properties,
+/// chain kinematics and every active load. Shared with any other formulation of the dynamics
+/// (the Newton-Euler cross-check uses the kinematics, mass properties and loads from here).
+void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws);
+
 /// Equations of motion at (t, q, u): fills ws.qdot (kinematic equations) and ws.udot (Eq. 3),
 /// with every intermediate kept in `ws` for output. Throws DynamicsError at the payload attitude
 /// singularity.
