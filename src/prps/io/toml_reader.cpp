@@ -119,12 +119,21 @@ std::optional<double> TableReader::optional_number(std::string_view key, std::st
   return v;
 }
 
+std::string TableReader::typo_hint(std::string_view missing) const {
+  for (auto&& [k, node] : *table_) {
+    if (k.str() != missing && edit_distance(k.str(), missing) <= 2) {
+      return fmt::format(" (found '{}': did you mean '{}'?)", key_path(k.str()), key_path(missing));
+    }
+  }
+  return {};
+}
+
 double TableReader::number(std::string_view key, std::string_view unit, Range range) {
   const std::optional<double> v = optional_number(key, unit, range);
   if (!v) {
-    throw ScenarioError(fmt::format("{}: missing required key '{}': expected {}{}",
+    throw ScenarioError(fmt::format("{}: missing required key '{}': expected {}{}{}",
                                     location(nullptr), key_path(key), range.describe(),
-                                    with_unit(unit)));
+                                    with_unit(unit), typo_hint(key)));
   }
   return *v;
 }
@@ -179,8 +188,8 @@ std::string TableReader::choice_or(std::string_view key, std::string_view fallba
 Vec3 TableReader::vec3(std::string_view key, std::string_view unit) {
   const toml::node* node = get(key);
   if (!node) {
-    throw ScenarioError(fmt::format("{}: missing required key '{}': expected an array of 3 numbers{}",
-                                    location(nullptr), key_path(key), with_unit(unit)));
+    throw ScenarioError(fmt::format("{}: missing required key '{}': expected an array of 3 numbers{}{}",
+                                    location(nullptr), key_path(key), with_unit(unit), typo_hint(key)));
   }
   const toml::array* arr = node->as_array();
   if (!arr || arr->size() != 3) {
@@ -208,8 +217,8 @@ Mat3 TableReader::inertia(std::string_view key) {
       "expected [Ixx, Iyy, Izz] or a 3x3 array [[...], [...], [...]] in kg*m^2, symmetric "
       "positive definite";
   if (!node) {
-    throw ScenarioError(fmt::format("{}: missing required key '{}': {}", location(nullptr),
-                                    key_path(key), expected));
+    throw ScenarioError(fmt::format("{}: missing required key '{}': {}{}", location(nullptr),
+                                    key_path(key), expected, typo_hint(key)));
   }
   const toml::array* arr = node->as_array();
   if (!arr || arr->size() != 3) fail(key, expected);
@@ -250,7 +259,7 @@ Mat3 TableReader::inertia(std::string_view key) {
 TableReader TableReader::table(std::string_view key) {
   const toml::node* node = get(key);
   if (!node) {
-    throw ScenarioError(fmt::format("{}: missing required table [{}]", file_, key_path(key)));
+    throw ScenarioError(fmt::format("{}: missing required table [{}]{}", file_, key_path(key), typo_hint(key)));
   }
   if (!node->is_table()) fail(key, fmt::format("expected a table, got {}", describe_node(*node)));
   return TableReader(*node->as_table(), key_path(key), file_);

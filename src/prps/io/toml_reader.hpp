@@ -79,6 +79,8 @@ class TableReader {
   const toml::node* get(std::string_view key);
   std::string key_path(std::string_view key) const;
   std::string location(const toml::node* node) const;
+  /// " (found 'x': did you mean 'y'?)" when the table holds a near miss of a missing key.
+  std::string typo_hint(std::string_view missing) const;
 
   const toml::table* table_;
   std::string path_;
