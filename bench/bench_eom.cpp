@@ -55,3 +55,29 @@ void BM_Rk4Step(benchmark::State& state) {
 BENCHMARK(BM_Rk4Step);
 
 }  // namespace
+
+namespace {
+
+// The two forms of the generalized mass matrix (multibody/kane.hpp), same inputs.
+template <bool kBlockAware>
+void mass_matrix_bench(benchmark::State& state) {
+  const io::Scenario sc = vacuum_check();
+  const system::PrpsModel model(sc.params);
+  system::Workspace ws;
+  system::evaluate(model, 0.0, sc.q0, sc.u0, ws);
+  Mat<system::kNu, system::kNu> M;
+  for (auto _ : state) {
+    if constexpr (kBlockAware) {
+      multibody::assemble_mass_matrix<system::kNu, system::kNb>(ws.kin, ws.inertia, M);
+    } else {
+      multibody::assemble_mass_matrix_dense<system::kNu, system::kNb>(ws.kin, ws.inertia, M);
+    }
+    benchmark::DoNotOptimize(M.data());
+  }
+}
+void BM_MassMatrixBlockAware(benchmark::State& state) { mass_matrix_bench<true>(state); }
+void BM_MassMatrixDense(benchmark::State& state) { mass_matrix_bench<false>(state); }
+BENCHMARK(BM_MassMatrixBlockAware);
+BENCHMARK(BM_MassMatrixDense);
+
+}  // namespace

@@ -11,7 +11,8 @@
 // Frames and names follow the monogram convention: C_N_B maps body components to N; Omega_B and
 // w_NB_B are in the body frame; positions, V, v and a_r of points are in N.
 #include <array>
-#include <vector>
+#include <initializer_list>
+#include <utility>
 
 #include "prps/math/rotations.hpp"
 #include "prps/math/types.hpp"
@@ -74,6 +75,11 @@ struct BodyKinematics {
   EulerJointState joint;          // the joint's own rotation, Gamma and rate term
   PointKinematics<NU> origin;     // the root's CG, or the inboard joint point
   PointKinematics<NU> cg;
+  // The speeds this body's Omega and V can depend on (its own and its ancestors' joints), in
+  // increasing order; every other column of Omega_B and cg.V_N is zero. The Kane assembly skips
+  // the zero columns (the payload of the PRPS has 6 of 12, the riser 9).
+  std::array<int, NU> active_speeds{};
+  int active_count = 0;
 };
 
 /// A static tree topology: n_u speeds, NB bodies.
@@ -102,11 +108,30 @@ void carry_point(const BodyKinematics<NU>& body, const Mat<3, NU>& C_Omega_N, co
   }
   const Vec3 rho_N = body.C_N_B * rho_B;
   out.r_N = body.origin.r_N + rho_N;
-  out.V_N = body.origin.V_N - math::skew(rho_N) * C_Omega_N;
+  // -[rho]x Omega_N, one cross product per column: (omega_j x rho).
+  out.V_N = body.origin.V_N;
+  for (int j = 0; j < NU; ++j) out.V_N.col(j) += C_Omega_N.col(j).cross(rho_N);
   if (spec.extension_index >= 0) out.V_N.col(spec.extension_index) += ext_dir_N;
   out.v_N = body.origin.v_N + w_NB_N.cross(rho_N) + rho_dot_N;
   out.a_r_N = body.origin.a_r_N + alpha_r_N.cross(rho_N) + w_NB_N.cross(w_NB_N.cross(rho_N)) +
               2.0 * w_NB_N.cross(rho_dot_N);
+}
+
+/// Sorted union of the parent's active speeds and `extra` (indices < 0 ignored).
+template <int NU>
+void merge_active(const BodyKinematics<NU>* parent, std::initializer_list<std::pair<int, int>> ranges,
+                  BodyKinematics<NU>& b) {
+  std::array<bool, NU> used{};
+  if (parent) {
+    for (int i = 0; i < parent->active_count; ++i) used[parent->active_speeds[i]] = true;
+  }
+  for (const auto& [first, count] : ranges) {
+    for (int i = first; i >= 0 && i < first + count; ++i) used[i] = true;
+  }
+  b.active_count = 0;
+  for (int i = 0; i < NU; ++i) {
+    if (used[i]) b.active_speeds[b.active_count++] = i;
+  }
 }
 
 }  // namespace detail
@@ -134,6 +159,7 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, const ChainGeometry<NB>& 
       b.origin.V_N.template middleCols<3>(joint.velocity_index).setIdentity();
       b.origin.v_N = u.template segment<3>(joint.velocity_index);
       b.origin.a_r_N.setZero();
+      detail::merge_active<NU>(nullptr, {{joint.rate_index, 3}, {joint.velocity_index, 3}}, b);
     } else {
       // Jointed body: angular velocity and remainder acceleration through the joint (Eqs. 11, 14).
       const int p = joint.parent;
@@ -151,6 +177,11 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, const ChainGeometry<NB>& 
       // The joint point rides on the parent (Eqs. 15b, 15d).
       detail::carry_point(parent, C_Omega_N[p], w_N[p], alpha_r_N[p],
                           geometry.attachment_offset_B[k], joint.attachment, q, u, b.origin);
+      detail::merge_active<NU>(&parent, {{joint.rate_index, joint.rotation.count},
+                                         {joint.attachment.extension_index, 1}}, b);
+    }
+    if (topo.bodies[k].cg.extension_index >= 0) {
+      detail::merge_active<NU>(&b, {{topo.bodies[k].cg.extension_index, 1}}, b);
     }
     C_Omega_N[k] = b.C_N_B * b.Omega_B;
     w_N[k] = b.C_N_B * b.w_NB_B;

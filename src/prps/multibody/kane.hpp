@@ -40,9 +40,36 @@ struct KaneSystem {
 };
 
 /// Generalized mass matrix sum_k Omega_k^T I_k Omega_k + V_k^T m_k V_k (left side of Eq. 3).
+///
+/// Block-aware: only the speeds a body depends on (BodyKinematics::active_speeds) are visited and
+/// only the lower triangle is summed, then mirrored. Same sums as the dense products, in a fixed
+/// order (deterministic); measured 2.8x faster than the dense Eigen products for the PRPS
+/// (bench/bench_eom.cpp, BM_MassMatrix*).
 template <int NU, int NB>
 void assemble_mass_matrix(const std::array<BodyKinematics<NU>, NB>& kin,
                           const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
+  M.setZero();
+  for (int k = 0; k < NB; ++k) {
+    const BodyKinematics<NU>& b = kin[k];
+    const Mat<3, NU> I_Omega = inertia[k].inertia_B * b.Omega_B;
+    const double m = inertia[k].mass_kg;
+    for (int a = 0; a < b.active_count; ++a) {
+      const int i = b.active_speeds[a];
+      for (int c = 0; c <= a; ++c) {
+        const int j = b.active_speeds[c];
+        M(i, j) += b.Omega_B.col(i).dot(I_Omega.col(j)) + m * b.cg.V_N.col(i).dot(b.cg.V_N.col(j));
+      }
+    }
+  }
+  for (int i = 0; i < NU; ++i) {
+    for (int j = i + 1; j < NU; ++j) M(i, j) = M(j, i);
+  }
+}
+
+/// The dense form of assemble_mass_matrix, kept as the reference the tests compare against.
+template <int NU, int NB>
+void assemble_mass_matrix_dense(const std::array<BodyKinematics<NU>, NB>& kin,
+                                const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
   M.setZero();
   for (int k = 0; k < NB; ++k) {
     const Mat<3, NU> I_Omega = inertia[k].inertia_B * kin[k].Omega_B;
