@@ -43,7 +43,7 @@ struct KaneSystem {
 ///
 /// Block-aware: only the speeds a body depends on (BodyKinematics::active_speeds) are visited and
 /// only the lower triangle is summed, then mirrored. Same sums as the dense products, in a fixed
-/// order (deterministic); measured 2.8x faster than the dense Eigen products for the PRPS
+/// order (deterministic); measured 2.4x faster than the dense Eigen products for the PRPS
 /// (bench/bench_eom.cpp, BM_MassMatrix*).
 template <int NU, int NB>
 void assemble_mass_matrix(const std::array<BodyKinematics<NU>, NB>& kin,
