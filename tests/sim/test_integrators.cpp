@@ -539,6 +539,17 @@ TEST(StopReasons, NonFiniteStateFromOverflow) {
   EXPECT_EQ(r.t, 0.0);
 }
 
+TEST(StopReasons, NaNEventFunctionStops) {
+  // An event that returns NaN could never fire: the run stops and names it
+  std::vector<Event<2>> ev{
+      {"sqrt_of_x", [](double, const Vec<2>& y) { return std::sqrt(y[0]); }, 0, true}};
+  const auto r = integrate(Oscillator{}, 0.0, Vec<2>(1.0, 0.0), 3.0, dp45_settings(1e-9), ev);
+  EXPECT_EQ(r.reason, StopReason::kNonFinite);
+  EXPECT_THAT(r.message, HasSubstr("event 'sqrt_of_x'"));
+  EXPECT_GT(r.t, 0.5 * kPi);
+  EXPECT_LT(r.y[0], 0.0);
+}
+
 TEST(StopReasons, MaxSteps) {
   IntegratorSettings rk4 = rk4_settings(0.01);
   rk4.max_steps = 10;

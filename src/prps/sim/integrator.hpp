@@ -4,12 +4,14 @@
 // event location and output on an exact time grid. Models never see Runge–Kutta stages.
 //
 // Hand-written rather than Boost.Odeint because the loop must own event location on the dense
-// output, exact output times, non-finite diagnostics and stop reasons, and because it is faster:
-// on this machine (g++ 12 -O3, 24-state test system of bench/bench_integrators.cpp) one RK4 step
-// measured 273 ns vs 298 ns for odeint runge_kutta4 (std::array) and 307 ns (Eigen), and a DP45 run
-// at rtol = atol = 1e-9 cost 28.5 µs vs 32.9 µs for odeint's controlled dopri5 (std::array, the
-// same number of evaluations to within 2 %) — i.e. 0.59 µs vs 0.69 µs per evaluation-normalised
-// step.
+// output, non-finite diagnostics and stop reasons (Odeint has dense output but none of these),
+// at no cost in speed: measured on this machine (g++ 12 -O3, CPU time, median of 3, 24-state
+// pendulum chain of bench/bench_integrators.cpp) one RK4 step takes 501 ns vs 500 ns for
+// odeint runge_kutta4 on std::array (504 ns on Eigen), and a DP45 run over 10 s at
+// rtol = atol = 1e-9 takes 396 us vs 382 us for odeint's controlled dopri5 on std::array (428 us
+// on Eigen), with 2695 vs 3043 evaluations for the same accuracy per work; with output every
+// 10 ms from the dense output, 423 us vs 434 us. Our pure overhead is ~190 ns per DP45 step vs
+// ~150 ns (linear right side), small against a model evaluation of 0.2-2 us.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,7 +40,7 @@ struct IntegratorSettings {
   Method method = Method::kDormandPrince45;
   double step_s = 0.01;         ///< RK4 fixed step; DP45 initial step (0 = automatic)
   double rel_tol = 1e-9;        ///< DP45: per component abs_tol + rel_tol * max(|y|, |y_new|)
-  double abs_tol = 1e-9;        ///< DP45 absolute tolerance
+  double abs_tol = 1e-9;        ///< DP45 absolute tolerance (> 0)
   double min_step_s = 1e-12;    ///< DP45: a proposed step below this stops with kStepTooSmall
   double max_step_s = 1.0;      ///< DP45 step ceiling (bounds how far an event can hide in a step)
   long max_steps = 10'000'000;  ///< attempted steps (accepted + rejected) before kMaxSteps
@@ -101,7 +103,7 @@ bool flag_nonfinite(const Vec<N>& v, const char* what, double t, IntegrationResu
 }
 
 template <int N>
-void validate(double t0, const Vec<N>& /*y0*/, double t_end, const IntegratorSettings& s,
+void validate(double t0, double t_end, const IntegratorSettings& s,
               const std::vector<Event<N>>& events, double output_interval_s) {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("prps::sim::integrate: " + what);
@@ -161,7 +163,10 @@ class RunMonitor {
 
   // Evaluates the events at the start and calls the observer at t0; true = stop.
   bool start(double t0, const Vec<N>& y0) {
-    for (std::size_t i = 0; i < events_.size(); ++i) g_prev_[i] = events_[i].g(t0, y0);
+    for (std::size_t i = 0; i < events_.size(); ++i) {
+      g_prev_[i] = events_[i].g(t0, y0);
+      if (flag_nan_event(i, g_prev_[i], t0, y0)) return true;
+    }
     return !observe(t0, y0);
   }
 
@@ -178,6 +183,7 @@ class RunMonitor {
       const Event<N>& ev = events_[i];
       const double g0 = g_prev_[i];
       const double g1 = ev.g(t_new, y_new);
+      if (flag_nan_event(i, g1, t_new, y_new)) return true;
       g_prev_[i] = g1;
       if (!is_crossing(g0, g1, ev.direction)) continue;
       Pending& p = pending_[static_cast<std::size_t>(n_hits)];
@@ -271,6 +277,17 @@ class RunMonitor {
     double t = 0.0;
     Vec<N> y;
   };
+
+  // A NaN event function could never cross: stop with kNonFinite at (t, y) instead.
+  bool flag_nan_event(std::size_t i, double g, double t, const Vec<N>& y) {
+    if (!std::isnan(g)) return false;
+    result_.reason = StopReason::kNonFinite;
+    result_.message =
+        "event '" + events_[i].name + "' function returned NaN at t = " + format_time(t) + " s";
+    result_.t = t;
+    result_.y = y;
+    return true;
+  }
 
   // Calls the observer; when it asks to stop, records (t, y) and kObserverStop.
   bool observe(double t, const Vec<N>& y) {
@@ -473,7 +490,7 @@ IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_
                                const IntegratorSettings& settings,
                                const std::vector<Event<N>>& events, double output_interval_s,
                                Observer&& observer) {
-  detail::validate(t0, y0, t_end, settings, events, output_interval_s);
+  detail::validate(t0, t_end, settings, events, output_interval_s);
   IntegrationResult<N> result;
   result.t = t0;
   result.y = y0;
