@@ -81,3 +81,29 @@ BENCHMARK(BM_MassMatrixBlockAware);
 BENCHMARK(BM_MassMatrixDense);
 
 }  // namespace
+
+namespace {
+
+// The two solves of multibody/linear_solve.hpp on the same PRPS mass matrix.
+template <bool kCholesky>
+void solve_bench(benchmark::State& state) {
+  const io::Scenario sc = vacuum_check();
+  const system::PrpsModel model(sc.params);
+  system::Workspace ws;
+  system::evaluate(model, 0.0, sc.q0, sc.u0, ws);
+  Vec<system::kNu> x;
+  for (auto _ : state) {
+    if constexpr (kCholesky) {
+      multibody::cholesky_solve<system::kNu>(ws.kane.mass_matrix, ws.kane.rhs, x);
+    } else {
+      x = multibody::lu_solve<system::kNu>(ws.kane.mass_matrix, ws.kane.rhs);
+    }
+    benchmark::DoNotOptimize(x.data());
+  }
+}
+void BM_SolveCholesky(benchmark::State& state) { solve_bench<true>(state); }
+void BM_SolveEigenLu(benchmark::State& state) { solve_bench<false>(state); }
+BENCHMARK(BM_SolveCholesky);
+BENCHMARK(BM_SolveEigenLu);
+
+}  // namespace

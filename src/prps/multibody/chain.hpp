@@ -14,7 +14,6 @@
 #include <initializer_list>
 #include <utility>
 
-#include "prps/math/rotations.hpp"
 #include "prps/math/types.hpp"
 #include "prps/multibody/euler_sequence.hpp"
 

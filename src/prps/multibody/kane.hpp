@@ -10,10 +10,9 @@
 // LU solve. Bodies are independent terms of the sums, so a new topology changes nothing here.
 #include <array>
 
-#include <Eigen/LU>
-
 #include "prps/math/types.hpp"
 #include "prps/multibody/chain.hpp"
+#include "prps/multibody/linear_solve.hpp"
 
 namespace prps::multibody {
 
@@ -97,11 +96,13 @@ void assemble_rhs(const std::array<BodyKinematics<NU>, NB>& kin,
   }
 }
 
-/// Generalized accelerations from the assembled system: fixed-size LU with partial pivoting
-/// (MODEL.md section 2: a 1e-6 kg riser gives tiny pivots; the matrix stays regular).
+/// Generalized accelerations from the assembled system (linear_solve.hpp: fixed-size Cholesky of
+/// the symmetric positive definite mass matrix, LU with partial pivoting as the fallback). Only
+/// the lower triangle is read when M is positive definite: a prescribed speed must be imposed
+/// symmetrically (zero row and column, unit diagonal).
 template <int NU>
 Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
-  return Eigen::PartialPivLU<Mat<NU, NU>>(sys.mass_matrix).solve(sys.rhs);
+  return solve_spd_or_lu<NU>(sys.mass_matrix, sys.rhs);
 }
 
 /// The Kane pipeline of Eq. 3 given the kinematics, mass properties and loads of every body.

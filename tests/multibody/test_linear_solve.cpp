@@ -1,0 +1,54 @@
+// The fixed-size Cholesky solve against Eigen's LU with partial pivoting, and its fallback.
+#include "prps/multibody/linear_solve.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "prps/system/prps_model.hpp"
+#include "test_support.hpp"
+
+namespace prps::multibody {
+namespace {
+
+TEST(LinearSolve, CholeskyEqualsLuOnPrpsMassMatrices) {
+  std::mt19937 rng(11);
+  auto params = test::srb_params();
+  params.riser.mass_kg = 1e-6;  // the tiny-pivot case of MODEL.md section 2
+  const system::PrpsModel model(params);
+  system::Workspace ws;
+  for (int trial = 0; trial < 50; ++trial) {
+    system::QVec q;
+    system::UVec u;
+    test::random_state(rng, q, u);
+    system::evaluate(model, 0.0, q, u, ws);
+    Vec<12> x;
+    ASSERT_TRUE((cholesky_solve<12>(ws.kane.mass_matrix, ws.kane.rhs, x)));
+    const Vec<12> ref = lu_solve<12>(ws.kane.mass_matrix, ws.kane.rhs);
+    EXPECT_LT((x - ref).norm(), 1e-9 * ref.norm()) << trial;
+    EXPECT_LT((ws.kane.mass_matrix * x - ws.kane.rhs).norm(), 1e-10 * ws.kane.rhs.norm());
+  }
+}
+
+TEST(LinearSolve, IndefiniteMatrixFallsBackToLu) {
+  Mat<3, 3> M;
+  M << 1, 2, 0, 2, 1, 0, 0, 0, 3;  // eigenvalues -1, 3, 3
+  const Vec<3> b(1, 2, 3);
+  Vec<3> x;
+  EXPECT_FALSE((cholesky_solve<3>(M, b, x)));
+  const Vec<3> y = solve_spd_or_lu<3>(M, b);
+  EXPECT_LT((M * y - b).norm(), 1e-14);
+}
+
+TEST(LinearSolve, CholeskySolvesAKnownSystem) {
+  Mat<3, 3> M;
+  M << 4, 2, 0.4, 2, 5, 1, 0.4, 1, 3;
+  const Vec<3> x_true(1, -2, 0.5);
+  const Vec<3> b = M * x_true;
+  Vec<3> x;
+  ASSERT_TRUE((cholesky_solve<3>(M, b, x)));
+  EXPECT_LT((x - x_true).norm(), 1e-14);
+}
+
+}  // namespace
+}  // namespace prps::multibody
