@@ -2,9 +2,11 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#include "prps/io/compare_outputs.hpp"
 #include "prps/io/eom_report.hpp"
 #include "prps/io/output_files.hpp"
 #include "prps/io/scenario.hpp"
@@ -53,6 +55,51 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
   return exit_code(r.status);
 }
 
+// tools/plot_compare.py next to the working folder or the installed tree (bin/../tools).
+std::filesystem::path plot_script(const char* argv0) {
+  const std::filesystem::path name = std::filesystem::path("tools") / "plot_compare.py";
+  if (std::filesystem::exists(name)) return name;
+  std::error_code ec;
+  const auto exe = std::filesystem::weakly_canonical(argv0, ec);
+  if (!ec && std::filesystem::exists(exe.parent_path().parent_path() / name)) {
+    return exe.parent_path().parent_path() / name;
+  }
+  return {};
+}
+
+int compare_command(const std::string& scenario_file, const std::string& out_dir, bool plot,
+                    const char* argv0) {
+  const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  const prps::system::PrpsModel model(sc.params);
+  const prps::sim::Comparison c =
+      prps::sim::compare_formulations(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  prps::io::write_comparison(out_dir, sc, c);
+  for (const auto* r : {&c.kane, &c.newton_euler}) {
+    std::cout << fmt::format("{} {:>12}: {} at t = {:.4f} s ({} steps, {:.3f} s wall)\n", sc.name,
+                             r == &c.kane ? "kane" : "newton_euler",
+                             prps::sim::to_string(r->status), r->t_final_s, r->steps,
+                             r->wall_time_s);
+  }
+  std::cout << fmt::format(
+      "max |NE - Kane| over {} rows: pitch_pay {:.3e} rad, pitch_par {:.3e} rad\n", c.rows_compared,
+      prps::sim::difference(c, "pitch_pay").max_abs, prps::sim::difference(c, "pitch_par").max_abs);
+  std::cout << fmt::format(
+      "wrote {}/{{history_kane,history_newton_euler,difference,joint_reactions}}"
+      ".csv and compare.json\n",
+      out_dir);
+  if (plot) {
+    // The plot is a convenience: a missing script or matplotlib is reported, not an error.
+    const std::filesystem::path script = plot_script(argv0);
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), out_dir);
+    if (script.empty() || std::system(cmd.c_str()) != 0) {
+      std::cerr
+          << "note: no plot (needs tools/plot_compare.py and /usr/bin/python3 with matplotlib)\n";
+    }
+  }
+  const bool agree = c.kane.status == c.newton_euler.status;
+  return agree ? exit_code(c.kane.status) : kInternalError;
+}
+
 int eom_command(const std::string& scenario_file, const std::string& state_file, double t) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
   const prps::io::StateInput state = prps::io::read_state_json(state_file);
@@ -87,6 +134,19 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   eom->add_option("--time", t, "Time t [s]")->capture_default_str();
 
+  bool no_plot = false;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Run the Kane and the Newton-Euler formulations with the same integrator; write both "
+      "histories, their differences, the joint reactions and a pitch plot (paper Fig. 2)");
+  compare->add_option("scenario", scenario, "Scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  compare->add_option("-o,--output", out_dir, "Output folder (created if missing)")
+      ->capture_default_str();
+  compare->add_flag("--no-plot", no_plot,
+                    "Skip pitch_compare.png (tools/plot_compare.py with /usr/bin/python3)");
+
   CLI::App* check = app.add_subcommand("check", "Validate a scenario file and exit");
   check->add_option("scenario", scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
 
@@ -94,6 +154,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario, out_dir, !no_wall_time);
     if (*eom) return eom_command(scenario, state_file, t);
+    if (*compare) return compare_command(scenario, out_dir, !no_plot, argv[0]);
     if (*check) {
       const prps::io::Scenario sc = prps::io::load_scenario(scenario);
       std::cout << fmt::format("{}: scenario '{}' is valid\n", scenario, sc.name);

@@ -1,6 +1,8 @@
 #include "prps/io/scenario.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -10,17 +12,86 @@ namespace {
 
 using system::kNq;
 
-void read_environment(TableReader t, system::EnvironmentParams& env) {
-  env.gravity_m_per_s2 = t.number_or("gravity_m_per_s2", 9.80665, "m/s^2", Range::non_negative());
-  // Only vacuum exists until the atmosphere models are wired in (docs/scenario.md).
-  t.choice_or("atmosphere", "none", {"none"});
+void read_wind(TableReader t, system::EnvironmentParams& env) {
+  if (!t.has("altitude_m") && !t.has("east_m_per_s") && !t.has("north_m_per_s")) {
+    t.finish();
+    return;
+  }
+  const std::vector<double> h = t.numbers("altitude_m", "m", 1, 10000);
+  const std::vector<double> east = t.numbers("east_m_per_s", "m/s", h.size(), h.size());
+  const std::vector<double> north = t.numbers("north_m_per_s", "m/s", h.size(), h.size());
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    if (!(h[i] > h[i - 1])) {
+      t.fail("altitude_m", fmt::format("expected strictly increasing altitudes; element {} ({} m) "
+                                       "does not exceed element {} ({} m)",
+                                       i, h[i], i - 1, h[i - 1]));
+    }
+  }
+  env.wind.clear();
+  for (std::size_t i = 0; i < h.size(); ++i) env.wind.push_back({h[i], east[i], north[i]});
   t.finish();
 }
 
-void read_payload(TableReader t, system::PayloadParams& p) {
+void read_environment(TableReader t, system::EnvironmentParams& env) {
+  env.gravity_m_per_s2 = t.number_or("gravity_m_per_s2", 9.80665, "m/s^2", Range::non_negative());
+  const std::string atm = t.choice_or("atmosphere", "none", {"none", "ista", "us76", "constant"});
+  env.atmosphere = atm == "ista"   ? models::AtmosphereKind::kIndianTropical
+                   : atm == "us76" ? models::AtmosphereKind::kUS76
+                                   : models::AtmosphereKind::kNone;
+  if (atm == "constant") {
+    env.constant_density_kg_per_m3 =
+        t.number("density_kg_per_m3", "kg/m^3", Range::non_negative());
+  } else if (t.has("density_kg_per_m3")) {
+    t.fail("density_kg_per_m3", "only allowed with atmosphere = \"constant\"");
+  }
+  if (atm == "ista") {
+    env.tropical.sea_level_temperature_K =
+        t.number_or("sea_level_temperature_K", 303.15, "K", Range::positive());
+    env.tropical.sea_level_pressure_Pa =
+        t.number_or("sea_level_pressure_Pa", 101325.0, "Pa", Range::positive());
+    env.tropical.gravity_m_per_s2 = env.gravity_m_per_s2;
+  }
+  env.launch_azimuth_rad =
+      kDegToRad * t.number_or("launch_azimuth_deg", 0.0, "deg", Range::closed(-360.0, 360.0));
+  read_wind(t.table_or_empty("wind"), env);
+  t.finish();
+}
+
+// Aerodynamic data of one body: the paper's Table 3 fits or custom polynomials (Eq. 39).
+models::AeroParams read_aero(TableReader t, const models::AeroCoefficients& table3) {
+  models::AeroParams a;
+  const std::string coeffs = t.choice_or("coefficients", "table3", {"table3", "custom"});
+  if (coeffs == "table3") {
+    a.coefficients = table3;
+  } else {
+    auto poly = [&t](std::string_view key) {
+      const std::vector<double> v = t.numbers(key, "per rad^i", 1, 5);
+      models::AeroPolynomial p;
+      for (std::size_t i = 0; i < v.size(); ++i) p.p[i] = v[i];
+      return p;
+    };
+    a.coefficients.axial = poly("axial");
+    a.coefficients.normal = poly("normal");
+    a.coefficients.pitch_moment = poly("pitch_moment");
+    a.coefficients.source = t.string_or("source", "");
+    if (a.coefficients.source.empty()) {
+      t.fail("source", "custom coefficients need a 'source' naming where they come from");
+    }
+  }
+  a.ref_area_m2 = t.number("reference_area_m2", "m^2", Range::positive());
+  a.ref_length_m = t.number("reference_length_m", "m", Range::positive());
+  a.alpha_limit_rad =
+      kDegToRad * t.number_or("alpha_limit_deg", 35.0, "deg", {0.0, 180.0, false, true});
+  t.finish();
+  return a;
+}
+
+void read_payload(TableReader t, system::PrpsParams& params) {
+  system::PayloadParams& p = params.payload;
   p.mass_kg = t.number("mass_kg", "kg", Range::positive());
   p.inertia_B1_kg_m2 = t.inertia("inertia_kg_m2");
   p.r_J1_O1_B1_m = t.vec3("riser_attachment_m", "m");
+  if (t.has("aero")) params.aero.payload = read_aero(t.table("aero"), models::srb_coefficients_table3());
   t.finish();
 }
 
@@ -36,11 +107,123 @@ void read_riser(TableReader t, models::RiserParams& r) {
   t.finish();
 }
 
-void read_parachute(TableReader t, system::ParachuteParams& p) {
-  p.mass_kg = t.number("mass_kg", "kg", Range::positive());
-  p.apparent_mass_kg = t.number_or("apparent_mass_kg", 0.0, "kg", Range::non_negative());
-  p.inertia_B3_kg_m2 = t.inertia("inertia_kg_m2");
-  p.cg_distance_m = t.number("cg_distance_m", "m", Range::non_negative());
+// Canopy geometry and masses (Table 2; MODEL.md section 3) with the model's switches.
+void read_canopy(TableReader t, system::ParachuteParams& p) {
+  models::CanopyParams c;
+  c.steady_radius_m = t.number("steady_radius_m", "m", Range::positive());
+  c.steady_height_m = t.number("steady_height_m", "m", Range::positive());
+  c.canopy_mass_kg = t.number("canopy_mass_kg", "kg", Range::non_negative());
+  c.lines_mass_kg = t.number("lines_mass_kg", "kg", Range::non_negative());
+  c.line_length_m = t.number("line_length_m", "m", Range::positive());
+  c.canopy_cm_distance_m = t.number("canopy_cm_distance_m", "m", Range::positive());
+  c.nominal_radius_m = t.number("nominal_radius_m", "m", Range::positive());
+  const std::string scaling = t.choice_or("scaling", "linear", {"linear", "sqrt", "fixed"});
+  c.scaling = scaling == "sqrt"    ? models::CanopyScaling::kSqrt
+              : scaling == "fixed" ? models::CanopyScaling::kFixed
+                                   : models::CanopyScaling::kLinear;
+  c.apparent_mass = t.boolean_or("apparent_mass", true);
+  c.apparent_inertia = t.boolean_or("apparent_inertia", true);
+  c.literal_eq38b = t.boolean_or("literal_eq38b", false);
+  p.included_mass_in_translation = t.boolean_or("included_mass_in_translation", false);
+  if (c.canopy_mass_kg + c.lines_mass_kg <= 0.0) {
+    t.fail("canopy_mass_kg", "expected canopy_mass_kg + lines_mass_kg > 0");
+  }
+  if (c.steady_radius_m >= c.line_length_m) {
+    t.fail("steady_radius_m", fmt::format("expected < line_length_m = {} m (Eq. 18: asin(r/Ls))",
+                                          c.line_length_m));
+  }
+  p.canopy = c;
+  t.finish();
+}
+
+// Eq. 33 schedule; durations and the reef cut are counted from line stretch (MODEL.md 4).
+void read_inflation(TableReader t, system::ParachuteParams& p) {
+  models::InflationParams f;
+  f.line_stretch_time_s = t.number("line_stretch_time_s", "s", Range::non_negative());
+  f.inflation_duration_s = t.number("inflation_duration_s", "s", Range::non_negative());
+  f.reef_cut_time_s = t.number("reef_cut_time_s", "s", Range::non_negative());
+  f.disreef_duration_s = t.number("disreef_duration_s", "s", Range::non_negative());
+  f.reef_ratio = t.number("reef_ratio", "", {0.0, 1.0, false, true});
+  f.exponent = t.number_or("exponent", 1.0, "", Range::closed(1.0, 100.0));
+  f.overinflation_factor = t.number_or("overinflation_factor", 1.0, "", Range::closed(1.0, 10.0));
+  f.overinflation_relax_ratio =
+      t.number_or("overinflation_relax_ratio", 0.5, "", Range::positive());
+  try {
+    models::validate(f);
+  } catch (const std::invalid_argument& e) {
+    t.fail("", e.what());
+  }
+  p.inflation = f;
+  t.finish();
+}
+
+void read_parachute(TableReader t, system::PrpsParams& params) {
+  system::ParachuteParams& p = params.parachute;
+  if (t.has("canopy")) {
+    // Variable mass properties from the canopy model: the constant inputs do not apply.
+    for (const char* key : {"mass_kg", "apparent_mass_kg", "inertia_kg_m2", "cg_distance_m"}) {
+      if (t.has(key)) {
+        t.fail(key, "not allowed with [parachute.canopy]: the canopy model computes it");
+      }
+    }
+    read_canopy(t.table("canopy"), p);
+  } else {
+    p.mass_kg = t.number("mass_kg", "kg", Range::positive());
+    p.apparent_mass_kg = t.number_or("apparent_mass_kg", 0.0, "kg", Range::non_negative());
+    p.inertia_B3_kg_m2 = t.inertia("inertia_kg_m2");
+    p.cg_distance_m = t.number("cg_distance_m", "m", Range::non_negative());
+  }
+  if (t.has("inflation")) read_inflation(t.table("inflation"), p);
+  if (t.has("aero")) {
+    params.aero.parachute = read_aero(t.table("aero"), models::parachute_coefficients_table3());
+    if (!p.canopy) {
+      params.aero.parachute_reference_distance_m =
+          t.number("reference_point_distance_m", "m", Range::non_negative());
+    }
+  }
+  t.finish();
+}
+
+// Options of the aerodynamic models of both bodies (MODEL.md section 4).
+void read_aero_options(TableReader t, system::AeroOptions& a) {
+  a.velocity_at_reference_point = t.boolean_or("velocity_at_reference_point", false);
+  a.inflation_factor_on_payload = t.boolean_or("inflation_factor_on_payload", false);
+  t.finish();
+}
+
+// Forebody wake on the parachute (Eqs. 31-32); constants default to MODEL.md (unsourced).
+void read_wake(TableReader t, system::AeroOptions& a) {
+  const bool enabled = t.boolean_or("enabled", false);
+  models::WakeParams w;
+  w.deficit_amplitude = t.number_or("deficit_amplitude", w.deficit_amplitude, "", Range::positive());
+  w.spread = t.number_or("spread", w.spread, "", Range::positive());
+  w.amplitude_exponent =
+      t.number_or("amplitude_exponent", w.amplitude_exponent, "", Range::positive());
+  w.spread_exponent = t.number_or("spread_exponent", w.spread_exponent, "", Range::positive());
+  w.forebody_diameter_m =
+      t.number_or("forebody_diameter_m", w.forebody_diameter_m, "m", Range::positive());
+  if (enabled) a.wake = w;
+  t.finish();
+}
+
+// Deployment from the payload (MODEL.md section 4): sets the initial riser length and pay-out
+// speed (the ejection speed along the initial riser axis X_B2).
+void read_deployment(TableReader t, system::PrpsParams& params, system::QVec& q,
+                     system::UVec& u) {
+  system::DeploymentParams& d = params.deployment;
+  d.enabled = t.boolean_or("enabled", false);
+  if (!d.enabled) {
+    t.finish();
+    return;
+  }
+  const double l0 = params.riser.unstretched_length_m;
+  q[system::kLRiser] = t.number("initial_riser_length_m", "m", {0.0, l0, false, false});
+  u[system::kLRiser] = t.number("ejection_speed_m_per_s", "m/s", Range::positive());
+  d.mass_per_length_kg_per_m = t.number_or("mass_per_length_kg_per_m", params.riser.mass_kg / l0,
+                                           "kg/m", Range::non_negative());
+  if (params.riser.law == models::RiserLaw::kRigid) {
+    t.fail("enabled", "deployment needs an elastic riser (riser.law != \"rigid\")");
+  }
   t.finish();
 }
 
@@ -98,6 +281,9 @@ void read_run(TableReader t, sim::RunSettings& r, const sim::IntegratorSettings&
   r.end_time_s = t.number("end_time_s", "s", Range::positive());
   r.output_interval_s = t.number_or("output_interval_s", 0.01, "s", Range::positive());
   r.stop_at_ground = t.boolean_or("stop_at_ground", true);
+  if (t.has("separation_time_s")) {
+    r.separation_time_s = t.number("separation_time_s", "s", Range::positive());
+  }
   if (integrator.method == sim::Method::kRk4 && r.output_interval_s < integrator.step_s) {
     t.fail("output_interval_s",
            fmt::format("expected an output interval >= integrator.step_s = {} s", integrator.step_s));
@@ -118,10 +304,21 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
     meta.finish();
   }
   read_environment(root.table_or_empty("environment"), sc.params.environment);
-  read_payload(root.table("payload"), sc.params.payload);
+  read_payload(root.table("payload"), sc.params);
   read_riser(root.table("riser"), sc.params.riser);
-  read_parachute(root.table("parachute"), sc.params.parachute);
+  read_parachute(root.table("parachute"), sc.params);
+  read_aero_options(root.table_or_empty("aero"), sc.params.aero);
+  read_wake(root.table_or_empty("wake"), sc.params.aero);
   read_initial(root.table("initial"), sc.params.riser, sc.q0, sc.u0);
+  if (root.has("deployment")) {
+    read_deployment(root.table("deployment"), sc.params, sc.q0, sc.u0);
+    TableReader initial = root.table("initial");
+    for (const char* key : {"L_riser_m", "L_riser_dot_m_per_s"}) {
+      if (sc.params.deployment.enabled && initial.has(key)) {
+        initial.fail(key, "set by [deployment] (initial_riser_length_m, ejection_speed_m_per_s)");
+      }
+    }
+  }
   read_integrator(root.table_or_empty("integrator"), sc.integrator);
   read_run(root.table("run"), sc.run, sc.integrator);
   root.finish();

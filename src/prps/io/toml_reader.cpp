@@ -207,6 +207,34 @@ Vec3 TableReader::vec3(std::string_view key, std::string_view unit) {
   return v;
 }
 
+std::vector<double> TableReader::numbers(std::string_view key, std::string_view unit,
+                                         std::size_t min_size, std::size_t max_size) {
+  const toml::node* node = get(key);
+  const std::string expected =
+      min_size == max_size ? fmt::format("an array of {} numbers{}", min_size, with_unit(unit))
+                           : fmt::format("an array of {} to {} numbers{}", min_size, max_size,
+                                         with_unit(unit));
+  if (!node) {
+    throw ScenarioError(fmt::format("{}: missing required key '{}': expected {}{}",
+                                    location(nullptr), key_path(key), expected, typo_hint(key)));
+  }
+  const toml::array* arr = node->as_array();
+  if (!arr || arr->size() < min_size || arr->size() > max_size) {
+    fail(key, fmt::format("expected {}, got {}", expected,
+                          arr ? fmt::format("an array of {} elements", arr->size())
+                              : describe_node(*node)));
+  }
+  std::vector<double> v(arr->size());
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const std::optional<double> x = as_number(*arr->get(i));
+    if (!x || !std::isfinite(*x)) {
+      fail(key, fmt::format("element {} must be a finite number{}", i, with_unit(unit)));
+    }
+    v[i] = *x;
+  }
+  return v;
+}
+
 Vec3 TableReader::vec3_or(std::string_view key, const Vec3& fallback, std::string_view unit) {
   return has(key) ? vec3(key, unit) : (consumed_.insert(std::string(key)), fallback);
 }

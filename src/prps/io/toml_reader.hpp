@@ -58,6 +58,9 @@ class TableReader {
   /// A 3-vector of numbers.
   Vec3 vec3(std::string_view key, std::string_view unit);
   Vec3 vec3_or(std::string_view key, const Vec3& fallback, std::string_view unit);
+  /// A required array of finite numbers with between `min_size` and `max_size` elements.
+  std::vector<double> numbers(std::string_view key, std::string_view unit, std::size_t min_size,
+                              std::size_t max_size);
   /// An inertia tensor: [Ixx, Iyy, Izz] (principal) or a 3x3 array; symmetric positive definite.
   Mat3 inertia(std::string_view key);
 

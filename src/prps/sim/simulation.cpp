@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "prps/newton_euler/newton_euler.hpp"
+
 namespace prps::sim {
 
 using system::kNb;
@@ -25,6 +27,16 @@ const char* to_string(RunStatus status) {
       return "singularity";
     case RunStatus::kStepBudget:
       return "step_budget";
+  }
+  return "unknown";
+}
+
+const char* to_string(Formulation formulation) {
+  switch (formulation) {
+    case Formulation::kKane:
+      return "kane";
+    case Formulation::kNewtonEuler:
+      return "newton_euler";
   }
   return "unknown";
 }
@@ -51,9 +63,10 @@ std::vector<Column> history_columns() {
 
 namespace {
 
-// One history row from a state whose equations of motion were just evaluated into ws.
+// One history row from a state whose equations of motion were just evaluated into ws, with the
+// kinetic energy as the formulation computes it.
 void fill_row(const system::PrpsModel& model, double t, const YVec& y, const system::Workspace& ws,
-              std::vector<double>& row) {
+              double kinetic_J, std::vector<double>& row) {
   std::size_t i = 0;
   row[i++] = t;
   for (int k = 0; k < kNy; ++k) row[i++] = y[k];
@@ -73,14 +86,44 @@ void fill_row(const system::PrpsModel& model, double t, const YVec& y, const sys
   row[i++] = par.pitch_rad;
   row[i++] = par.yaw_rad;
   const system::Energy e = system::energy(model, y.tail<kNu>(), ws);
-  row[i++] = e.kinetic_J;
+  row[i++] = kinetic_J;
   row[i++] = e.gravity_J + e.strain_J;
 }
 
-}  // namespace
+// The equations of motion of a run, one type per formulation so the run loop is compiled for each
+// without a runtime switch in the right side: rhs for the integrator stages, output for a row.
+struct KaneEom {
+  system::Workspace ws;
+  void rhs(const system::PrpsModel& m, double t, const YVec& y, YVec& dydt) {
+    system::derivatives(m, t, y, dydt, ws);
+  }
+  const system::Workspace& output(const system::PrpsModel& m, double t, const YVec& y) {
+    system::evaluate(m, t, y.head<kNq>(), y.tail<kNu>(), ws);
+    return ws;
+  }
+  double kinetic_J(const system::PrpsModel& m, const YVec& y) const {
+    return system::energy(m, y.tail<kNu>(), ws).kinetic_J;
+  }
+};
 
-RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const system::UVec& u0,
-                   const IntegratorSettings& integrator, const RunSettings& run) {
+struct NewtonEulerEom {
+  newton_euler::Workspace ws;
+  void rhs(const system::PrpsModel& m, double t, const YVec& y, YVec& dydt) {
+    newton_euler::derivatives(m, t, y, dydt, ws);
+  }
+  const system::Workspace& output(const system::PrpsModel& m, double t, const YVec& y) {
+    newton_euler::evaluate(m, t, y.head<kNq>(), y.tail<kNu>(), ws);
+    return ws.prep;
+  }
+  double kinetic_J(const system::PrpsModel&, const YVec&) const {
+    return newton_euler::kinetic_energy_J(ws.prep);
+  }
+};
+
+template <class Eom>
+RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
+                        const system::UVec& u0, const IntegratorSettings& integrator,
+                        const RunSettings& run) {
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   result.history = TimeHistory(history_columns());
@@ -88,15 +131,15 @@ RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const
       static_cast<std::size_t>(std::min(run.end_time_s / run.output_interval_s, 1e6)) + 2;
   result.history.reserve_rows(expected_rows);
 
-  system::Workspace ws;        // integrator stages
-  system::Workspace ws_output; // output rows: evaluated separately so stage values never leak in
-  auto rhs = [&model, &ws](double t, const YVec& y, YVec& dydt) {
-    system::derivatives(model, t, y, dydt, ws);
+  Eom stages;   // integrator stages
+  Eom outputs;  // output rows: evaluated separately so stage values never leak in
+  auto rhs = [&model, &stages](double t, const YVec& y, YVec& dydt) {
+    stages.rhs(model, t, y, dydt);
   };
   std::vector<double> row(result.history.columns().size());
   auto observer = [&](double t, const YVec& y) {
-    system::evaluate(model, t, y.head<kNq>(), y.tail<kNu>(), ws_output);
-    fill_row(model, t, y, ws_output, row);
+    const system::Workspace& ws_output = outputs.output(model, t, y);
+    fill_row(model, t, y, ws_output, outputs.kinetic_J(model, y), row);
     result.history.append(row.data());
     return true;
   };
@@ -149,6 +192,16 @@ RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const system::UVec& u0,
+                   const IntegratorSettings& integrator, const RunSettings& run) {
+  if (run.formulation == Formulation::kNewtonEuler) {
+    return simulate_with<NewtonEulerEom>(model, q0, u0, integrator, run);
+  }
+  return simulate_with<KaneEom>(model, q0, u0, integrator, run);
 }
 
 }  // namespace prps::sim

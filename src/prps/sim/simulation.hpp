@@ -1,6 +1,7 @@
 #pragma once
 // One PRPS simulation: integrate the equations of motion from an initial state, stop at the end
 // time, the ground or a failure, and record the time history at the output interval.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,11 +11,19 @@
 
 namespace prps::sim {
 
+/// Which equations of motion a run integrates: the matrix-form Kane model (Eq. 3, the default) or
+/// the independent Newton-Euler cross-check (newton_euler/).
+enum class Formulation { kKane, kNewtonEuler };
+const char* to_string(Formulation formulation);
+
 /// Run control and outputs.
 struct RunSettings {
   double end_time_s = 0.0;
   double output_interval_s = 0.01;
   bool stop_at_ground = true;  // terminal event when the payload CG altitude x0 reaches 0
+  Formulation formulation = Formulation::kKane;
+  /// Terminal event "separation" at this time (end-to-end case: payload release), if set.
+  std::optional<double> separation_time_s = std::nullopt;
 };
 
 /// How a run ended. `completed` and `ground` are successes.

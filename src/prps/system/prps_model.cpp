@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include "prps/math/rotations.hpp"
+
 namespace prps::system {
 
 using multibody::Axis;
@@ -46,13 +48,76 @@ multibody::ChainTopology<kNu, kNb> make_prps_topology() {
   return topo;
 }
 
+namespace {
+
+models::WindProfile make_wind(const EnvironmentParams& env) {
+  if (env.wind.empty()) return models::WindProfile::constant(0.0, 0.0, env.launch_azimuth_rad);
+  return models::WindProfile(env.wind, env.launch_azimuth_rad);
+}
+
+}  // namespace
+
 PrpsModel::PrpsModel(const PrpsParams& params)
-    : params_(params), topology_(make_prps_topology()) {}
+    : params_(params),
+      topology_(make_prps_topology()),
+      atmosphere_(params.environment.atmosphere, params.environment.tropical),
+      wind_(make_wind(params.environment)) {
+  if (params_.parachute.canopy) canopy_.emplace(*params_.parachute.canopy);
+  if (params_.parachute.inflation) inflation_.emplace(*params_.parachute.inflation);
+  if (params_.aero.payload) models::validate(*params_.aero.payload);
+  if (params_.aero.parachute) models::validate(*params_.aero.parachute);
+  if (params_.aero.wake) models::validate(*params_.aero.wake);
+  // The parachute's aerodynamic reference is the canopy's L1 (MODEL.md section 4).
+  if (canopy_) params_.aero.parachute_reference_distance_m = canopy_->params().canopy_cm_distance_m;
+}
+
+models::AtmosphereSample PrpsModel::air(double altitude_m) const {
+  if (params_.environment.constant_density_kg_per_m3) {
+    models::AtmosphereSample s = atmosphere_.sample(altitude_m);
+    s.density_kg_per_m3 = *params_.environment.constant_density_kg_per_m3;
+    s.density_gradient_kg_per_m4 = 0.0;
+    return s;
+  }
+  return atmosphere_.sample(altitude_m);
+}
 
 namespace {
 
-// Mass properties of every body at this state (Eqs. 34a, 36).
-void update_mass_properties(const PrpsParams& p, const QVec& q, const UVec& u, Workspace& ws) {
+// Altitude of the parachute CG for a CG distance Lcm, from the joint rotations alone (Eqs. 4-6,
+// 15): the density there sets the mass properties that in turn place the CG.
+double parachute_cg_altitude(const PrpsParams& p, const QVec& q, double cg_distance_m) {
+  const Mat3 C_N_B1 = math::rot_y(q[kThetaPay]) * math::rot_z(q[kPsiPay]) * math::rot_x(q[kPhiPay]);
+  const Mat3 C_N_B2 = C_N_B1 * math::rot_y(q[kThetaRiser]) * math::rot_z(q[kPsiRiser]);
+  const Mat3 C_N_B3 =
+      C_N_B2 * math::rot_y(q[kThetaPar]) * math::rot_x(q[kPhiPar]) * math::rot_z(q[kPsiPar]);
+  return q[kX0] + C_N_B1.row(0).dot(p.payload.r_J1_O1_B1_m) + q[kLRiser] * C_N_B2(0, 0) +
+         cg_distance_m * C_N_B3(0, 0);
+}
+
+// Inflation factor (Eq. 33) and the parachute's mass properties at this time and state: the
+// canopy model at the density of the parachute CG (one fixed-point pass: Lcm from the density at
+// J2 + Lcm(rho(J2)) X_B3; the remaining error is dLcm/drho * drho/dh * dLcm, below 1e-6 m).
+void update_parachute_model(const PrpsModel& model, double t, const QVec& q, Workspace& ws) {
+  const PrpsParams& p = model.params();
+  ModelInputs& in = ws.inputs;
+  if (model.inflation()) {
+    const models::InflationSample s = model.inflation()->evaluate(t);
+    in.f_inf = s.factor;
+    in.f_inf_rate_per_s = s.rate_per_s;
+    in.stage = s.stage;
+  }
+  if (!model.canopy()) return;  // constant mass properties: the density is taken at O3 later
+  const models::CanopyModel& canopy = *model.canopy();
+  const double rho_j2 = model.air(parachute_cg_altitude(p, q, 0.0)).density_kg_per_m3;
+  const double lcm_guess = canopy.evaluate(in.f_inf, rho_j2).cm_distance_m;
+  in.density_kg_per_m3[kParachute] =
+      model.air(parachute_cg_altitude(p, q, lcm_guess)).density_kg_per_m3;
+  in.canopy = canopy.evaluate(in.f_inf, in.density_kg_per_m3[kParachute]);
+}
+
+// Mass properties of every body at this state (Eqs. 34a, 36, 37-38).
+void update_mass_properties(const PrpsModel& model, const QVec& q, const UVec& u, Workspace& ws) {
+  const PrpsParams& p = model.params();
   multibody::BodyInertia& payload = ws.inertia[kPayload];
   payload.mass_kg = p.payload.mass_kg;
   payload.inertia_B = p.payload.inertia_B1_kg_m2;
@@ -63,13 +128,46 @@ void update_mass_properties(const PrpsParams& p, const QVec& q, const UVec& u, W
   riser.inertia_rate_B = models::riser_inertia_rate_B2(p.riser, q[kLRiser], u[kLRiser]);
 
   multibody::BodyInertia& parachute = ws.inertia[kParachute];
-  parachute.mass_kg = p.parachute.mass_kg + p.parachute.apparent_mass_kg;  // Eq. 34a
-  parachute.inertia_B = p.parachute.inertia_B3_kg_m2;
+  if (!model.canopy()) {
+    parachute.mass_kg = p.parachute.mass_kg + p.parachute.apparent_mass_kg;  // Eq. 34a
+    parachute.inertia_B = p.parachute.inertia_B3_kg_m2;
+    return;
+  }
+  // Eq. 34a: m3 + m3A (switch: + mI); the inertia of Eqs. 37-38 about O3.
+  const models::CanopyProperties& c = ws.inputs.canopy;
+  parachute.mass_kg = model.canopy()->parachute_mass_kg() + c.apparent_mass_kg +
+                      (p.parachute.included_mass_in_translation ? c.included_mass_kg : 0.0);
+  parachute.inertia_B = Vec3(c.ixx_kg_m2, c.iyy_kg_m2, c.iyy_kg_m2).asDiagonal();
+}
+
+// Rates of the parachute's mass properties (MODEL.md section 2) by the chain rule through the
+// canopy model's sensitivities: xdot = dx/df fdot + dx/drho rho_dot, rho_dot = drho/dh hdot(O3).
+// mdot acts on the air-relative velocity of O3 (Eq. 3's -mdot v with v = v_rel).
+void update_mass_rates(const PrpsModel& model, Workspace& ws) {
+  ModelInputs& in = ws.inputs;
+  const auto& o3 = ws.kin[kParachute].cg;
+  in.density_rate_parachute_kg_per_m3_s =
+      model.air(o3.r_N.x()).density_gradient_kg_per_m4 * o3.v_N.x();
+  multibody::BodyInertia& parachute = ws.inertia[kParachute];
+  if (!model.canopy()) return;
+  const models::CanopyProperties& c = in.canopy;
+  const double fdot = in.f_inf_rate_per_s, rhodot = in.density_rate_parachute_kg_per_m3_s;
+  double mdot = c.apparent_mass.rate(fdot, rhodot);
+  if (model.params().parachute.included_mass_in_translation) {
+    mdot += c.included_mass.rate(fdot, rhodot);
+  }
+  const double iyy_dot = c.iyy.rate(fdot, rhodot);
+  parachute.inertia_rate_B = Vec3(c.ixx.rate(fdot, rhodot), iyy_dot, iyy_dot).asDiagonal();
+  parachute.mass_rate_kg_per_s = mdot;
+  parachute.mass_rate_reference_velocity_N = in.wind_N[kParachute];
+  in.cg_distance_rate_m_per_s = c.cm_distance.rate(fdot, rhodot);
 }
 
 // Point offsets that are not carried by the riser extension (Eqs. 15-17).
-void update_geometry(const PrpsParams& p, Workspace& ws) {
-  ws.geometry.cg_offset_B = {Vec3::Zero(), Vec3::Zero(), Vec3(p.parachute.cg_distance_m, 0, 0)};
+void update_geometry(const PrpsModel& model, Workspace& ws) {
+  const PrpsParams& p = model.params();
+  const double lcm = model.canopy() ? ws.inputs.canopy.cm_distance_m : p.parachute.cg_distance_m;
+  ws.geometry.cg_offset_B = {Vec3::Zero(), Vec3::Zero(), Vec3(lcm, 0, 0)};
   ws.geometry.attachment_offset_B = {Vec3::Zero(), p.payload.r_J1_O1_B1_m, Vec3::Zero()};
 }
 
@@ -82,15 +180,119 @@ multibody::BodyLoad load_at_point(const Vec3& force_N, const Vec3& point_N,
   return load;
 }
 
-// Every active load of Eqs. 23-27 from the current kinematics; the one place model inputs are set.
-void compute_loads(const PrpsParams& p, const QVec& q, const UVec& u, Workspace& ws) {
+// Air at each CG: density (MODEL.md section 3) and wind (MODEL.md section 4).
+void update_air(const PrpsModel& model, Workspace& ws) {
+  ModelInputs& in = ws.inputs;
+  for (int k = 0; k < kNb; ++k) {
+    const double h = ws.kin[k].cg.r_N.x();
+    if (k != kParachute || !model.canopy()) in.density_kg_per_m3[k] = model.air(h).density_kg_per_m3;
+    in.wind_N[k] = model.wind().velocity_N(h);
+  }
+}
+
+// Aerodynamic loads of both bodies (Eqs. 30-32, 39; MODEL.md section 4) as loads at the CGs.
+void aero_loads(const PrpsModel& model, Workspace& ws) {
+  const PrpsParams& p = model.params();
+  ModelInputs& in = ws.inputs;
+  in.aero_payload = models::AeroLoads{};
+  in.aero_parachute = models::AeroLoads{};
+  in.aero_force_payload_N.setZero();
+  in.aero_force_parachute_N.setZero();
+  in.wake_ratio = 1.0;
+  const auto& b1 = ws.kin[kPayload];
+  const auto& b3 = ws.kin[kParachute];
+  const Vec3 v_air_O1_N = b1.cg.v_N - in.wind_N[kPayload];
+
+  // Payload: velocity, density and moment reference at its CG; f = 1 (switch: f_inf).
+  if (p.aero.payload) {
+    models::AeroInput a;
+    a.v_air_B_m_per_s = b1.C_N_B.transpose() * v_air_O1_N;
+    a.density_kg_per_m3 = in.density_kg_per_m3[kPayload];
+    a.force_factor = p.aero.inflation_factor_on_payload ? in.f_inf : 1.0;
+    in.aero_payload = models::aero_loads(*p.aero.payload, a);
+    in.aero_force_payload_N = b1.C_N_B * in.aero_payload.force_B_N;
+    ws.load_by_source[kPayload][kAero].force_N = in.aero_force_payload_N;
+    ws.load_by_source[kPayload][kAero].moment_B = in.aero_payload.moment_ref_B_Nm;
+  }
+
+  // Parachute: reference point J2 + L1 X_B3, velocity at the CG (option: at the reference
+  // point), density at the CG, f = f_inf, wake of the forebody on Q.
+  if (p.aero.parachute) {
+    const double l1 = p.aero.parachute_reference_distance_m;
+    const Vec3 r_ref_N = b3.origin.r_N + l1 * b3.C_N_B.col(0);
+    Vec3 v_air_N = b3.cg.v_N - in.wind_N[kParachute];
+    if (p.aero.velocity_at_reference_point) {
+      const Vec3 w_N = b3.C_N_B * b3.w_NB_B;
+      v_air_N = b3.cg.v_N + w_N.cross(r_ref_N - b3.cg.r_N) - model.wind().velocity_N(r_ref_N.x());
+    }
+    if (p.aero.wake) {
+      // Z: distance from the payload CG (wake origin) to the reference point, downstream along
+      // the payload's air-relative flow (MODEL.md section 4).
+      const double speed = v_air_O1_N.norm();
+      const double z = speed > 0.0 ? -(r_ref_N - b1.cg.r_N).dot(v_air_O1_N) / speed : 0.0;
+      const double radius = model.canopy() ? in.canopy.radius_m : 0.0;
+      in.wake_ratio = models::wake_dynamic_pressure_ratio(*p.aero.wake, radius, z)
+                          .dynamic_pressure_ratio;
+    }
+    models::AeroInput a;
+    a.v_air_B_m_per_s = b3.C_N_B.transpose() * v_air_N;
+    a.density_kg_per_m3 = in.density_kg_per_m3[kParachute];
+    a.force_factor = in.f_inf;
+    a.dynamic_pressure_ratio = in.wake_ratio;
+    in.aero_parachute = models::aero_loads(*p.aero.parachute, a);
+    // M = M_ref + (r_ref - r_CG) x F about the CG (MODEL.md section 4).
+    const Vec3 ref_from_cg_B = b3.C_N_B.transpose() * (r_ref_N - b3.cg.r_N);
+    in.aero_force_parachute_N = b3.C_N_B * in.aero_parachute.force_B_N;
+    ws.load_by_source[kParachute][kAero].force_N = in.aero_force_parachute_N;
+    ws.load_by_source[kParachute][kAero].moment_B =
+        in.aero_parachute.moment_ref_B_Nm + ref_from_cg_B.cross(in.aero_parachute.force_B_N);
+  }
+}
+
+// Deployment (MODEL.md section 4, Eqs. 28-29): while the slack riser pays out, its mass moves
+// from the payload at mdot = lambda Ldot; the generalized thrust F_GT = -mdot Ldot X_B2 retards
+// the parachute at J2 and F_ME = mdot (w1 x r_J1) acts on the payload at J1 (M_ME = r_J1 x F_ME).
+void deployment_loads(const PrpsParams& p, const QVec& q, const UVec& u, Workspace& ws) {
+  ws.inputs.transfer_mass_rate_kg_per_s = 0.0;
+  if (!p.deployment.enabled) return;
+  const double l_dot = u[kLRiser];
+  if (!(q[kLRiser] < p.riser.unstretched_length_m && l_dot > 0.0)) return;
+  const double mdot = p.deployment.mass_per_length_kg_per_m * l_dot;
+  ws.inputs.transfer_mass_rate_kg_per_s = mdot;
+  const Vec3 f_gt_N = -mdot * l_dot * ws.kin[kRiser].C_N_B.col(0);
+  ws.load_by_source[kParachute][kThrust] =
+      load_at_point(f_gt_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]);
+  const auto& b1 = ws.kin[kPayload];
+  const Vec3 f_me_B1 = mdot * b1.w_NB_B.cross(p.payload.r_J1_O1_B1_m);
+  ws.load_by_source[kPayload][kMassEjection] =
+      load_at_point(b1.C_N_B * f_me_B1, ws.kin[kRiser].origin.r_N, b1);
+}
+
+// The -mdot (v - v_air) and -Idot omega terms the core applies for the payload and the parachute
+// (Eq. 3), for the `mass_rate` report only.
+void mass_rate_report(Workspace& ws) {
+  for (int k : {kPayload, kParachute}) {
+    const multibody::BodyInertia& in = ws.inertia[k];
+    multibody::BodyLoad& l = ws.load_by_source[k][kMassRate];
+    l.force_N = -in.mass_rate_kg_per_s * (ws.kin[k].cg.v_N - in.mass_rate_reference_velocity_N);
+    l.moment_B = -in.inertia_rate_B * ws.kin[k].w_NB_B;
+  }
+}
+
+// Every active load of Eqs. 23-32 from the current kinematics: the one place where the model
+// inputs (air, wind, inflation, mass rates) are filled and the force models called.
+void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspace& ws) {
+  const PrpsParams& p = model.params();
   for (auto& body : ws.load_by_source) body.fill(multibody::BodyLoad{});
+  update_air(model, ws);
+  update_mass_rates(model, ws);
 
   // Gravity (Eq. 26) on each body's own mass: the apparent mass is not weighed (MODEL.md 3).
   const double g = p.environment.gravity_m_per_s2;
+  const double m3 = model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg;
   ws.load_by_source[kPayload][kGravity].force_N = Vec3(-p.payload.mass_kg * g, 0, 0);
   ws.load_by_source[kRiser][kGravity].force_N = Vec3(-p.riser.mass_kg * g, 0, 0);
-  ws.load_by_source[kParachute][kGravity].force_N = Vec3(-p.parachute.mass_kg * g, 0, 0);
+  ws.load_by_source[kParachute][kGravity].force_N = Vec3(-m3 * g, 0, 0);
 
   // Riser tension (Eq. 27) pulls J1 towards J2 and J2 towards J1 along X_B2.
   ws.riser_tension_N = models::riser_tension_N(p.riser, q[kLRiser], u[kLRiser]);
@@ -101,12 +303,17 @@ void compute_loads(const PrpsParams& p, const QVec& q, const UVec& u, Workspace&
   ws.load_by_source[kParachute][kRiserForce] =
       load_at_point(-f_on_payload_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]);
 
-  // Totals per body.
+  aero_loads(model, ws);
+  deployment_loads(p, q, u, ws);
+  mass_rate_report(ws);
+
+  // Totals per body; the mass-rate terms are applied by the core through BodyInertia.
   for (int k = 0; k < kNb; ++k) {
     ws.loads[k] = multibody::BodyLoad{};
-    for (const auto& l : ws.load_by_source[k]) {
-      ws.loads[k].force_N += l.force_N;
-      ws.loads[k].moment_B += l.moment_B;
+    for (int s = 0; s < kNumLoadSources; ++s) {
+      if (s == kMassRate) continue;
+      ws.loads[k].force_N += ws.load_by_source[k][s].force_N;
+      ws.loads[k].moment_B += ws.load_by_source[k][s].moment_B;
     }
   }
 }
@@ -132,12 +339,12 @@ void kinematic_equations(double t, const QVec& q, const UVec& u, Workspace& ws) 
 }  // namespace
 
 void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
-  const PrpsParams& p = model.params();
   kinematic_equations(t, q, u, ws);
-  update_mass_properties(p, q, u, ws);
-  update_geometry(p, ws);
+  update_parachute_model(model, t, q, ws);
+  update_mass_properties(model, q, u, ws);
+  update_geometry(model, ws);
   multibody::evaluate_chain<kNu, kNb>(model.topology(), ws.geometry, q, u, ws.kin);
-  compute_loads(p, q, u, ws);
+  compute_loads(model, q, u, ws);
 }
 
 void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
@@ -147,9 +354,11 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
   multibody::assemble_rhs<kNu, kNb>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
   if (p.riser.law == models::RiserLaw::kRigid) {
     // Rigid riser: L is prescribed (Ldot = 0), so its equation becomes Lddot = 0; the removed
-    // row's residual is the constraint tension, the only generalized force along L.
+    // row's residual is the constraint tension, the only generalized force along L. Row and
+    // column go together (the column multiplies Lddot = 0) so the system stays symmetric.
     multibody::KaneSystem<kNu> constrained = ws.kane;
     constrained.mass_matrix.row(kLRiser).setZero();
+    constrained.mass_matrix.col(kLRiser).setZero();
     constrained.mass_matrix(kLRiser, kLRiser) = 1.0;
     constrained.rhs[kLRiser] = 0.0;
     ws.udot = multibody::solve_udot<kNu>(constrained);
@@ -172,7 +381,8 @@ Energy energy(const PrpsModel& model, const UVec& u, const Workspace& ws) {
   const double g = p.environment.gravity_m_per_s2;
   e.gravity_J = g * (p.payload.mass_kg * ws.kin[kPayload].cg.r_N.x() +
                      p.riser.mass_kg * ws.kin[kRiser].cg.r_N.x() +
-                     p.parachute.mass_kg * ws.kin[kParachute].cg.r_N.x());
+                     (model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg) *
+                         ws.kin[kParachute].cg.r_N.x());
   // Strain energy of the spring part of Eq. 27 (the damper dissipates; a slack riser stores none).
   const double stretch = (ws.kin[kParachute].origin.r_N - ws.kin[kRiser].origin.r_N).norm() -
                          p.riser.unstretched_length_m;

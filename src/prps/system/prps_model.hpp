@@ -5,11 +5,19 @@
 // Data flow (DESIGN.md): PrpsParams (validated) -> PrpsModel (immutable) -> evaluate(model, state,
 // workspace). Nothing here is global, so two models can run side by side.
 #include <array>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "prps/math/types.hpp"
+#include "prps/models/aerodynamics.hpp"
+#include "prps/models/atmosphere.hpp"
+#include "prps/models/canopy.hpp"
+#include "prps/models/inflation.hpp"
 #include "prps/models/riser.hpp"
+#include "prps/models/wake.hpp"
+#include "prps/models/wind.hpp"
 #include "prps/multibody/chain.hpp"
 #include "prps/multibody/kane.hpp"
 #include "prps/system/state_layout.hpp"
@@ -22,16 +30,50 @@ struct PayloadParams {
   Vec3 r_J1_O1_B1_m = Vec3::Zero();              // riser attachment from the payload CG
 };
 
-/// Parachute mass properties; inputs for now (the canopy models derive them later).
+/// Parachute mass properties. Without a canopy model they are the constant inputs below; with
+/// one (`canopy`) they follow the inflation factor and the air density (Eqs. 17, 35, 37-38) and
+/// the constant inputs are unused.
 struct ParachuteParams {
   double mass_kg = 0.0;           // m3 = mC + mL: the mass gravity acts on
   double apparent_mass_kg = 0.0;  // m3A, added to the translational mass only (Eq. 34a)
   Mat3 inertia_B3_kg_m2 = Mat3::Zero();  // I_B3/O3
   double cg_distance_m = 0.0;     // Lcm: O3 = J2 + Lcm X_B3 (Eq. 17)
+  std::optional<models::CanopyParams> canopy;  // variable mass properties (MODEL.md section 3)
+  /// Switch (MODEL.md section 3): translational mass m3 + mI + m3A instead of m3 + m3A.
+  bool included_mass_in_translation = false;
+  /// Eq. 33 schedule; absent: f_inf = 1 at all times (the canopy is open from t = 0).
+  std::optional<models::InflationParams> inflation;
 };
 
 struct EnvironmentParams {
   double gravity_m_per_s2 = 9.80665;
+  models::AtmosphereKind atmosphere = models::AtmosphereKind::kNone;
+  models::TropicalAtmosphereParams tropical;          // for kIndianTropical
+  std::optional<double> constant_density_kg_per_m3;   // uniform air (overrides `atmosphere`)
+  std::vector<models::WindPoint> wind;                // empty: calm
+  double launch_azimuth_rad = 0.0;                    // psi_L (MODEL.md section 1)
+};
+
+/// Aerodynamics of both bodies (Eqs. 30, 39; MODEL.md section 4). An absent body has none.
+struct AeroOptions {
+  std::optional<models::AeroParams> payload;    // moment reference at the payload CG
+  std::optional<models::AeroParams> parachute;  // force and moment reference at J2 + L1 X_B3
+  /// L1: J2 to the parachute's reference point along X_B3 (the canopy model's L1 when present).
+  double parachute_reference_distance_m = 93.0;
+  /// Option: air-relative velocity at the reference point instead of the CG.
+  bool velocity_at_reference_point = false;
+  /// Switch: the payload's force factor is f_inf too (default 1).
+  bool inflation_factor_on_payload = false;
+  /// Forebody wake on the parachute's dynamic pressure (Eqs. 31-32); absent: off.
+  std::optional<models::WakeParams> wake;
+};
+
+/// Deployment (MODEL.md section 4): the slack riser pays out from the payload and its mass moves
+/// at mdot = lambda Ldot while L < L0, loading the parachute with F_GT and the payload with
+/// F_ME, M_ME (Eqs. 28-29).
+struct DeploymentParams {
+  bool enabled = false;
+  double mass_per_length_kg_per_m = 0.0;  // lambda (default m2/L0)
 };
 
 struct PrpsParams {
@@ -39,11 +81,43 @@ struct PrpsParams {
   models::RiserParams riser;
   ParachuteParams parachute;
   EnvironmentParams environment;
+  AeroOptions aero;
+  DeploymentParams deployment;
 };
 
-/// The sources of active loads, reported separately by `prps eom`.
-enum LoadSource : int { kGravity = 0, kRiserForce = 1, kNumLoadSources = 2 };
-inline constexpr std::array<const char*, kNumLoadSources> kLoadSourceNames{"gravity", "riser"};
+/// The sources of active loads, reported separately by `prps eom`. `mass_rate` holds the
+/// -mdot (v - v_air) and -Idot omega terms of Eq. 3 as a force at the CG and a moment: the Kane
+/// core applies them through BodyInertia, so they are reported but not part of Workspace::loads
+/// (the riser's Idot_2 omega_2 is only inside the core).
+enum LoadSource : int {
+  kGravity = 0,
+  kRiserForce = 1,
+  kAero = 2,
+  kThrust = 3,
+  kMassEjection = 4,
+  kMassRate = 5,
+  kNumLoadSources = 6
+};
+inline constexpr std::array<const char*, kNumLoadSources> kLoadSourceNames{
+    "gravity", "riser", "aero", "thrust", "mass_ejection", "mass_rate"};
+
+/// Every model input and output of one evaluation, kept for output (DESIGN rule 9).
+struct ModelInputs {
+  double f_inf = 1.0;             // Eq. 33
+  double f_inf_rate_per_s = 0.0;
+  models::InflationStage stage = models::InflationStage::kFullOpen;
+  std::array<double, kNb> density_kg_per_m3{};  // at each CG (MODEL.md section 3)
+  std::array<Vec3, kNb> wind_N{};               // wind velocity at each CG
+  double density_rate_parachute_kg_per_m3_s = 0.0;  // rho_dot = drho/dh hdot at O3
+  models::CanopyProperties canopy;  // when the canopy model is on
+  double cg_distance_rate_m_per_s = 0.0;  // Lcm_dot (neglected in the kinematics, MODEL.md 2)
+  double wake_ratio = 1.0;                // Q_par / Q_inf (Eq. 31)
+  models::AeroLoads aero_payload;
+  models::AeroLoads aero_parachute;
+  Vec3 aero_force_payload_N = Vec3::Zero();
+  Vec3 aero_force_parachute_N = Vec3::Zero();
+  double transfer_mass_rate_kg_per_s = 0.0;  // lambda Ldot while paying out
+};
 
 /// A failure of the equations of motion at a state (singular attitude, non-finite result).
 class DynamicsError : public std::runtime_error {
@@ -61,6 +135,7 @@ struct Workspace {
   multibody::ChainGeometry<kNb> geometry;
   multibody::KaneSystem<kNu> kane;
   double riser_tension_N = 0.0;
+  ModelInputs inputs;
   QVec qdot = QVec::Zero();
   UVec udot = UVec::Zero();
 };
@@ -68,10 +143,18 @@ struct Workspace {
 /// The compiled, immutable model.
 class PrpsModel {
  public:
+  /// Builds the models; throws std::invalid_argument for invalid model parameters.
   explicit PrpsModel(const PrpsParams& params);
 
   const PrpsParams& params() const { return params_; }
   const multibody::ChainTopology<kNu, kNb>& topology() const { return topology_; }
+  const models::Atmosphere& atmosphere() const { return atmosphere_; }
+  const models::WindProfile& wind() const { return wind_; }
+  const std::optional<models::CanopyModel>& canopy() const { return canopy_; }
+  const std::optional<models::InflationSchedule>& inflation() const { return inflation_; }
+
+  /// Air at a geometric altitude: the atmosphere, or the uniform density when one is set.
+  models::AtmosphereSample air(double altitude_m) const;
 
   /// Payload attitude singularity threshold: |cos psi_pay| below this stops the run.
   static constexpr double kEulerSingularityCos = 1e-6;
@@ -79,6 +162,10 @@ class PrpsModel {
  private:
   PrpsParams params_;
   multibody::ChainTopology<kNu, kNb> topology_;
+  models::Atmosphere atmosphere_;
+  models::WindProfile wind_;
+  std::optional<models::CanopyModel> canopy_;
+  std::optional<models::InflationSchedule> inflation_;
 };
 
 /// The joints of the paper as a chain: free Y-Z-X payload (Eq. 4), universal Y-Z riser joint with
