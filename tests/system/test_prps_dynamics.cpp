@@ -58,7 +58,7 @@ TEST(PrpsDynamics, FreeFallTrajectoryIsParabolic) {
   sim::IntegratorSettings s;
   s.rel_tol = 1e-11;
   s.abs_tol = 1e-11;
-  sim::RunSettings run{5.0, 0.1, true};
+  const sim::RunSettings run{.end_time_s = 5.0, .output_interval_s = 0.1, .stop_at_ground = true};
   const sim::RunResult r = sim::simulate(model, q, u, s, run);
   ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
   const double g = p.environment.gravity_m_per_s2, t = r.t_final_s;
