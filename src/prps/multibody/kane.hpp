@@ -40,24 +40,30 @@ struct KaneSystem {
 
 /// Generalized mass matrix sum_k Omega_k^T I_k Omega_k + V_k^T m_k V_k (left side of Eq. 3).
 ///
-/// Block-aware: only the speeds a body depends on (BodyKinematics::active_speeds) are visited and
-/// only the lower triangle is summed, then mirrored. Same sums as the dense products, in a fixed
-/// order (deterministic); measured 2.4x faster than the dense Eigen products for the PRPS
-/// (bench/bench_eom.cpp, BM_MassMatrix*).
+/// Block-aware: each body's non-zero columns (BodyKinematics::active_speeds) are gathered into a
+/// compact 6 x n matrix J = [Omega; V] and its weighted copy [I Omega; m V], only the lower
+/// triangle of J^T D J is summed, then mirrored. Same sums as the dense products to round-off, in
+/// a fixed order (deterministic); measured 3.5x faster than the dense Eigen products for the PRPS
+/// (206 vs 720 ns CPU, bench/bench_eom.cpp BM_MassMatrix*).
 template <int NU, int NB>
 void assemble_mass_matrix(const std::array<BodyKinematics<NU>, NB>& kin,
                           const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
   M.setZero();
+  Mat<6, NU> J, DJ;
   for (int k = 0; k < NB; ++k) {
     const BodyKinematics<NU>& b = kin[k];
-    const Mat<3, NU> I_Omega = inertia[k].inertia_B * b.Omega_B;
+    const Mat3& I = inertia[k].inertia_B;
     const double m = inertia[k].mass_kg;
     for (int a = 0; a < b.active_count; ++a) {
       const int i = b.active_speeds[a];
-      for (int c = 0; c <= a; ++c) {
-        const int j = b.active_speeds[c];
-        M(i, j) += b.Omega_B.col(i).dot(I_Omega.col(j)) + m * b.cg.V_N.col(i).dot(b.cg.V_N.col(j));
-      }
+      J.template block<3, 1>(0, a) = b.Omega_B.col(i);
+      J.template block<3, 1>(3, a) = b.cg.V_N.col(i);
+      DJ.template block<3, 1>(0, a) = I * b.Omega_B.col(i);
+      DJ.template block<3, 1>(3, a) = m * b.cg.V_N.col(i);
+    }
+    for (int a = 0; a < b.active_count; ++a) {
+      const int i = b.active_speeds[a];
+      for (int c = 0; c <= a; ++c) M(i, b.active_speeds[c]) += J.col(a).dot(DJ.col(c));
     }
   }
   for (int i = 0; i < NU; ++i) {
