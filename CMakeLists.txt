@@ -11,6 +11,16 @@ endif()
 
 option(PRPS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PRPS_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(PRPS_BUILD_PYTHON "Build the pybind11 Python module prps (python/)" ON)
+option(PRPS_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(PRPS_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+
+# Sanitized build (make test-asan): any sanitizer report aborts the test that caused it.
+if(PRPS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -43,6 +53,8 @@ target_include_directories(prps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(prps_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                                       PkgConfig::TOMLPP PRIVATE prps_warnings)
 target_compile_definitions(prps_lib PUBLIC PRPS_VERSION="${PROJECT_VERSION}")
+# The Python module links this static library into a shared object, which needs -fPIC.
+set_target_properties(prps_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB PRPS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/cli/*.cpp)
 add_executable(prps ${PRPS_CLI_SOURCES})
@@ -54,4 +66,10 @@ if(PRPS_BUILD_TESTS)
 endif()
 if(PRPS_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PRPS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(PRPS_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

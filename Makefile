@@ -1,7 +1,7 @@
 # prps: the two README commands are `make run` and `make test`; everything else is a step of theirs.
 SHELL := /bin/bash
 BUILD_DIR ?= build
-SCENARIO ?= scenarios/vacuum_check.toml
+SCENARIO ?= scenarios/end_to_end.toml
 RESULTS ?= results
 JOBS ?= $(shell nproc)
 PYTHON := /usr/bin/python3
@@ -10,9 +10,11 @@ PYTHON := /usr/bin/python3
 DEB_PACKAGES := build-essential cmake ninja-build ccache pkg-config \
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  libboost-dev python3 python3-numpy python3-matplotlib
+  libboost-dev python3 python3-numpy python3-matplotlib \
+  pybind11-dev python3-dev python3-pytest \
+  clang libclang-rt-14-dev clang-tidy
 
-.PHONY: deps configure build run test bench format clean
+.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy
 
 # Install only the packages that are missing; non-interactive so CI and fresh machines never block.
 deps:
@@ -27,16 +29,27 @@ deps:
 
 configure: deps
 	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then \
-	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release; \
+	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON); \
 	fi
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
+# The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.
+STUDIES := e2e_fixed_geometry srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
+  srb_riser_mass srb_no_apparent_mass
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
-	$(PYTHON) tools/plot.py $(RESULTS)
+	$(BUILD_DIR)/prps run scenarios/srb_validation.toml -o $(RESULTS)/srb_validation
+	for s in $(STUDIES); do $(BUILD_DIR)/prps run scenarios/studies/$$s.toml -o $(RESULTS)/studies/$$s || exit 1; done
+	$(PYTHON) tools/plot.py $(RESULTS) --e2e $(RESULTS) --srb $(RESULTS)/srb_validation \
+	  --fixed-geometry $(RESULTS)/studies/e2e_fixed_geometry \
+	  --riser K=1e6=$(RESULTS)/studies/srb_riser_K1e6 K=3e6=$(RESULTS)/studies/srb_riser_K3e6 \
+	    K=1e7=$(RESULTS)/srb_validation K=1e8=$(RESULTS)/studies/srb_riser_K1e8 \
+	    rigid=$(RESULTS)/studies/srb_riser_rigid \
+	  --mass baseline=$(RESULTS)/srb_validation "riser mass=$(RESULTS)/studies/srb_riser_mass" \
+	    "no apparent mass=$(RESULTS)/studies/srb_no_apparent_mass"
 
 # Build, then run the whole test suite (unit, property, regression and the benchmark smoke test).
 test: build
@@ -50,3 +63,54 @@ format:
 
 clean:
 	rm -rf $(BUILD_DIR)
+
+# Sanitized suite: library + tests with ASan + UBSan at -O1 -g1 (line tables for the reports,
+# Eigen's bounds asserts on), no benchmark or Python module. ccache ignores the checkout's path,
+# so a fresh clone in the same place as the last one compiles from the cache.
+ASAN_DIR ?= build-asan
+SANITIZED_CCACHE := CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=true
+test-asan: deps
+	@if [ ! -f $(ASAN_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DPRPS_SANITIZE=ON \
+	    -DPRPS_BUILD_BENCH=OFF -DPRPS_BUILD_PYTHON=OFF; \
+	fi
+	$(SANITIZED_CCACHE) cmake --build $(ASAN_DIR) -j $(JOBS)
+	cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer target over scenario parsing, validation, model compilation and a short run
+# (fuzz/fuzz_scenario.cpp), built with clang into its own folder; the normal build needs no clang.
+FUZZ_DIR ?= build-fuzz
+FUZZ_CORPUS ?= $(FUZZ_DIR)/corpus
+FUZZ_FLAGS := -dict=fuzz/toml.dict -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+  -artifact_prefix=$(FUZZ_DIR)/
+fuzz: deps
+	@if [ ! -f $(FUZZ_DIR)/build.ninja ]; then \
+	  CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DPRPS_SANITIZE=ON -DPRPS_BUILD_FUZZ=ON \
+	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF -DPRPS_BUILD_PYTHON=OFF; \
+	fi
+	$(SANITIZED_CCACHE) cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scenario
+	@mkdir -p $(FUZZ_CORPUS) && find scenarios fuzz/regressions -name '*.toml' -exec cp -n {} $(FUZZ_CORPUS)/ \;
+
+# A bounded one-minute run for CI: any crash, sanitizer report, uncaught exception or hang fails.
+FUZZ_SECONDS ?= 60
+fuzz-ci: fuzz
+	$(FUZZ_DIR)/fuzz_scenario $(FUZZ_FLAGS) -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	  $(FUZZ_CORPUS)
+
+# Long run in the background on a shared machine: one worker at the lowest priority, e.g.
+#   nohup make fuzz-long FUZZ_RUNS=2000000 > build-fuzz/long.log 2>&1 &
+FUZZ_RUNS ?= 1000000
+fuzz-long: fuzz
+	nice -n 19 $(FUZZ_DIR)/fuzz_scenario $(FUZZ_FLAGS) -runs=$(FUZZ_RUNS) -print_final_stats=1 \
+	  $(FUZZ_CORPUS)
+
+# clang-tidy (.clang-tidy) over src/ with the normal build's compile commands; any warning fails.
+TIDY_JOBS ?= 2
+tidy: configure
+	@files=$$(find src -name '*.cpp' | sort); \
+	  printf '%s\n' $$files | xargs -P $(TIDY_JOBS) -n 4 clang-tidy -p $(BUILD_DIR) --quiet \
+	  --warnings-as-errors='*' 2>&1 | grep -v '^[0-9]* warnings generated' ; \
+	  exit $${PIPESTATUS[1]}

@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Plots of one prps run folder (history.csv): attitudes, trajectory, riser.
+"""The paper's figures (Iyer 2023, Figs. 2, 4-12) from prps run folders (history.csv).
 
-Usage: /usr/bin/python3 tools/plot.py RUN_DIR   (writes RUN_DIR/*.png)
+Usage: /usr/bin/python3 tools/plot.py OUT_DIR [--e2e DIR] [--srb DIR] [--fixed-geometry DIR]
+           [--riser LABEL=DIR ...] [--mass LABEL=DIR ...]
+Each figure is drawn when the runs it needs are given; PNGs go to OUT_DIR.
 """
+import argparse
 import csv
 import os
-import sys
 
 import matplotlib
 
@@ -13,53 +15,163 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def read_history(run_dir):
+def read(run_dir):
     with open(os.path.join(run_dir, "history.csv"), newline="") as f:
         rows = list(csv.reader(f))
     header, data = rows[0], rows[1:]
-    cols = {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
-    return cols
+    return {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
 
 
-def plot_attitude(h, out):
+def save(fig, out, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=80)
+    plt.close(fig)
+    print("wrote", os.path.join(out, name))
+
+
+def fig02(h, out):
     fig, ax = plt.subplots(figsize=(7, 4))
-    ax.plot(h["t_s"], h["pitch_pay_deg"], label="payload")
+    ax.plot(h["t_s"], h["pitch_pay_deg"], label="payload (SRB)")
     ax.plot(h["t_s"], h["pitch_par_deg"], label="parachute")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("inertial pitch [deg]")
+    ax.set(xlabel="time [s]", ylabel="inertial pitch [deg]", title="Fig. 2: pitch angles, SRB case")
     ax.grid(True)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "pitch_angles.png"), dpi=110)
-    plt.close(fig)
+    save(fig, out, "fig02_pitch_srb.png")
 
 
-def plot_trajectory(h, out):
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    ax[0].plot(h["t_s"], h["r_NO1_N_x_m"], label="payload CG")
-    ax[0].plot(h["t_s"], h["r_NO3_N_x_m"], label="parachute CG")
-    ax[0].set_xlabel("time [s]")
-    ax[0].set_ylabel("altitude [m]")
-    ax[0].legend()
-    ax[0].grid(True)
-    ax[1].plot(h["t_s"], h["riser_tension_N"])
-    ax[1].set_xlabel("time [s]")
-    ax[1].set_ylabel("riser tension [N]")
-    ax[1].grid(True)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "trajectory_riser.png"), dpi=110)
-    plt.close(fig)
+def fig04_05(var, fix, out):
+    fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for h, lab in ((var, "variable geometry"), (fix, "fixed geometry")):
+        axs[0].plot(h["t_s"], h["pitch_par_deg"], label=lab)
+        axs[1].plot(h["t_s"], h["pitch_pay_deg"], label=lab)
+    axs[0].set(ylabel="parachute pitch [deg]", title="Fig. 4: effect of variable parachute geometry")
+    axs[1].set(xlabel="time [s]", ylabel="payload pitch [deg]")
+    for a in axs:
+        a.grid(True)
+        a.legend()
+    save(fig, out, "fig04_geometry_pitch.png")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for h, lab in ((var, "variable geometry"), (fix, "fixed geometry")):
+        ax.plot(h["t_s"], h["L1_minus_Lcm_m"], label=lab)
+    ax.set(xlabel="time [s]", ylabel="L1 - Lcm (CP - CG) [m]", title="Fig. 5: parachute CP - CG")
+    ax.set_xlim(0, 20)
+    ax.grid(True)
+    ax.legend()
+    save(fig, out, "fig05_geometry_cp_cg.png")
 
 
-def main(argv):
-    if len(argv) != 2:
-        sys.exit(__doc__)
-    run_dir = argv[1]
-    h = read_history(run_dir)
-    plot_attitude(h, run_dir)
-    plot_trajectory(h, run_dir)
-    print(f"wrote plots to {run_dir}")
+def fig06_07(runs, out):
+    fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for lab, h in runs:
+        axs[0].plot(h["t_s"], [-v for v in h["vx0_m_per_s"]], label=lab)
+        axs[1].plot(h["t_s"], h["pitch_pay_deg"], label=lab)
+    axs[0].set(ylabel="payload descent speed [m/s]", title="Fig. 6: effect of riser elasticity")
+    axs[1].set(xlabel="time [s]", ylabel="payload pitch [deg]")
+    for a in axs:
+        a.grid(True)
+        a.legend(fontsize=8)
+    save(fig, out, "fig06_riser_payload.png")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for lab, h in runs:
+        ax.plot(h["t_s"], [x - 20.1 for x in h["riser_length_m"]], label=lab)
+    ax.set(xlabel="time [s]", ylabel="riser elongation L - L0 [m]", title="Fig. 7: riser elongation")
+    ax.set_xlim(0, 10)
+    ax.grid(True)
+    ax.legend(fontsize=8)
+    save(fig, out, "fig07_riser_elongation.png")
+
+
+def fig08(runs, out):
+    fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for lab, h in runs:
+        axs[0].plot(h["t_s"], h["pitch_par_deg"], label=lab)
+        axs[1].plot(h["t_s"], h["pitch_pay_deg"], label=lab)
+    axs[0].set(ylabel="parachute pitch [deg]", title="Fig. 8: riser mass and apparent mass")
+    axs[1].set(xlabel="time [s]", ylabel="payload pitch [deg]")
+    for a in axs:
+        a.grid(True)
+        a.legend(fontsize=8)
+    save(fig, out, "fig08_mass_effects.png")
+
+
+def fig09_12(h, out):
+    t = h["t_s"]
+    fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    axs[0].plot(t, h["speed_payload_m_per_s"], label="payload speed")
+    axs[0].plot(t, [-v for v in h["vx0_m_per_s"]], "--", label="payload descent rate")
+    axs[0].set(ylabel="[m/s]", title="Fig. 9: end-to-end velocity and aerodynamic load")
+    axs[1].plot(t, [f / 1e3 for f in h["aero_force_parachute_N"]], label="parachute aero force")
+    axs[1].plot(t, [f / 1e3 for f in h["riser_tension_N"]], label="riser tension", alpha=0.7)
+    axs[1].set(xlabel="time [s]", ylabel="[kN]")
+    for a in axs:
+        a.grid(True)
+        a.legend()
+    save(fig, out, "fig09_velocity_load.png")
+
+    fig = plt.figure(figsize=(7, 5))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(h["r_NO1_east_m"], h["r_NO1_north_m"], h["r_NO1_N_x_m"], label="payload CG")
+    ax.plot(h["r_NO3_east_m"], h["r_NO3_north_m"], h["r_NO3_N_x_m"], label="parachute CG")
+    ax.set(xlabel="east [m]", ylabel="north [m]", zlabel="altitude [m]",
+           title="Fig. 10: trajectories of the mass centres")
+    ax.legend()
+    save(fig, out, "fig10_trajectories.png")
+
+    fig, ax = plt.subplots(figsize=(5, 5))
+    ax.plot(h["wind_east_m_per_s"], h["x0_m"], label="east")
+    ax.plot(h["wind_north_m_per_s"], h["x0_m"], label="north")
+    ax.set(xlabel="wind [m/s]", ylabel="altitude [m]", title="Fig. 11: simulation wind")
+    ax.grid(True)
+    ax.legend()
+    save(fig, out, "fig11_wind.png")
+
+    fig, axs = plt.subplots(2, 2, figsize=(9, 6), sharex=True)
+    axs[0, 0].plot(t, h["pitch_pay_deg"], label="payload")
+    axs[0, 0].plot(t, h["pitch_par_deg"], label="parachute")
+    axs[0, 0].set(ylabel="inertial pitch [deg]")
+    axs[0, 1].plot(t, h["yaw_pay_deg"], label="payload")
+    axs[0, 1].plot(t, h["yaw_par_deg"], label="parachute")
+    axs[0, 1].set(ylabel="inertial yaw [deg]")
+    axs[1, 0].plot(t, h["theta_riser_deg"], label="theta riser/payload")
+    axs[1, 0].plot(t, h["psi_riser_deg"], label="psi riser/payload")
+    axs[1, 0].set(xlabel="time [s]", ylabel="relative angle [deg]")
+    axs[1, 1].plot(t, h["theta_par_deg"], label="theta par/riser")
+    axs[1, 1].plot(t, h["phi_par_deg"], label="phi par/riser")
+    axs[1, 1].plot(t, h["psi_par_deg"], label="psi par/riser")
+    axs[1, 1].set(xlabel="time [s]", ylabel="relative angle [deg]")
+    for a in axs.flat:
+        a.grid(True)
+        a.legend(fontsize=7)
+    fig.suptitle("Fig. 12: inertial and relative angles (end-to-end)")
+    save(fig, out, "fig12_angles.png")
+
+
+def labelled(items):
+    return [(s.rsplit("=", 1)[0], read(s.rsplit("=", 1)[1])) for s in items]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--e2e", help="end_to_end run folder (Figs. 9-12; variable geometry of 4-5)")
+    ap.add_argument("--srb", help="srb_validation run folder (Fig. 2)")
+    ap.add_argument("--fixed-geometry", help="fixed-geometry end-to-end run (Figs. 4-5)")
+    ap.add_argument("--riser", nargs="*", default=[], help="LABEL=DIR runs (Figs. 6-7)")
+    ap.add_argument("--mass", nargs="*", default=[], help="LABEL=DIR runs (Fig. 8)")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    e2e = read(a.e2e) if a.e2e else None
+    if a.srb:
+        fig02(read(a.srb), a.out)
+    if e2e and a.fixed_geometry:
+        fig04_05(e2e, read(a.fixed_geometry), a.out)
+    if a.riser:
+        fig06_07(labelled(a.riser), a.out)
+    if a.mass:
+        fig08(labelled(a.mass), a.out)
+    if e2e:
+        fig09_12(e2e, a.out)
 
 
 if __name__ == "__main__":
-    main(sys.argv)
+    main()

@@ -11,7 +11,9 @@ namespace prps::io {
 
 namespace {
 
-nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec_json(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 template <int R, int C>
 nlohmann::json mat_json(const Mat<R, C>& m) {
@@ -28,23 +30,27 @@ template <std::size_t N>
 void read_named(const nlohmann::json& obj, const std::array<std::string_view, N>& names,
                 const std::string& group, const std::string& file, double* out) {
   if (!obj.is_object()) {
-    throw ScenarioError(fmt::format("{}: key '{}': expected an object {{name: value}}", file, group));
+    throw ScenarioError(
+        fmt::format("{}: key '{}': expected an object {{name: value}}", file, group));
   }
   for (const auto& [key, value] : obj.items()) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
       std::string known;
       for (auto n : names) known += fmt::format("{}{}", known.empty() ? "" : ", ", n);
-      throw ScenarioError(fmt::format("{}: unknown key '{}.{}': expected one of {}", file, group, key, known));
+      throw ScenarioError(
+          fmt::format("{}: unknown key '{}.{}': expected one of {}", file, group, key, known));
     }
   }
   for (std::size_t i = 0; i < N; ++i) {
     const std::string key(names[i]);
     if (!obj.contains(key)) {
-      throw ScenarioError(fmt::format("{}: missing key '{}.{}': expected a number (SI units)", file, group, key));
+      throw ScenarioError(
+          fmt::format("{}: missing key '{}.{}': expected a number (SI units)", file, group, key));
     }
     const auto& v = obj.at(key);
     if (!v.is_number()) {
-      throw ScenarioError(fmt::format("{}: key '{}.{}': expected a number, got {}", file, group, key, v.dump()));
+      throw ScenarioError(
+          fmt::format("{}: key '{}.{}': expected a number, got {}", file, group, key, v.dump()));
     }
     out[i] = v.get<double>();
   }
@@ -53,10 +59,12 @@ void read_named(const nlohmann::json& obj, const std::array<std::string_view, N>
 }  // namespace
 
 StateInput state_from_json(const nlohmann::json& j, const std::string& name) {
-  if (!j.is_object()) throw ScenarioError(fmt::format("{}: expected an object with keys 'q' and 'u'", name));
+  if (!j.is_object())
+    throw ScenarioError(fmt::format("{}: expected an object with keys 'q' and 'u'", name));
   for (const auto& [key, value] : j.items()) {
     if (key != "q" && key != "u") {
-      throw ScenarioError(fmt::format("{}: unknown key '{}': expected only 'q' and 'u'", name, key));
+      throw ScenarioError(
+          fmt::format("{}: unknown key '{}': expected only 'q' and 'u'", name, key));
     }
   }
   for (const char* key : {"q", "u"}) {
@@ -88,18 +96,20 @@ nlohmann::json eom_report(const system::PrpsModel& model, double t, const system
   nlohmann::json out;
   out["t"] = t;
   // The resolved parameter values at this state.
-  out["params"] = {{"g", p.environment.gravity_m_per_s2},
-                   {"m1", p.payload.mass_kg},
-                   {"I1", mat_json<3, 3>(p.payload.inertia_B1_kg_m2)},
-                   {"r_J1", vec_json(p.payload.r_J1_O1_B1_m)},
-                   {"m2", p.riser.mass_kg},
-                   {"L0", p.riser.unstretched_length_m},
-                   {"K", p.riser.stiffness_N_per_m},
-                   {"zeta", p.riser.damping_N_s_per_m},
-                   {"m3", p.parachute.mass_kg},
-                   {"m3A", ws.inertia[system::kParachute].mass_kg - p.parachute.mass_kg},
-                   {"I3", mat_json<3, 3>(ws.inertia[system::kParachute].inertia_B)},
-                   {"Lcm", ws.geometry.cg_offset_B[system::kParachute].x()}};
+  out["params"] = {
+      {"g", p.environment.gravity_m_per_s2},
+      {"m1", p.payload.mass_kg},
+      {"I1", mat_json<3, 3>(p.payload.inertia_B1_kg_m2)},
+      {"r_J1", vec_json(p.payload.r_J1_O1_B1_m)},
+      {"m2", p.riser.mass_kg},
+      {"L0", p.riser.unstretched_length_m},
+      {"K", p.riser.stiffness_N_per_m},
+      {"zeta", p.riser.damping_N_s_per_m},
+      {"m3", model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg},
+      {"m3A", model.canopy() ? ws.inputs.canopy.apparent_mass_kg : p.parachute.apparent_mass_kg},
+      {"f_inf", ws.inputs.f_inf},
+      {"I3", mat_json<3, 3>(ws.inertia[system::kParachute].inertia_B)},
+      {"Lcm", ws.geometry.cg_offset_B[system::kParachute].x()}};
   out["q"] = q_json(q);
   out["u"] = u_json(u);
   out["qdot"] = q_json(ws.qdot);

@@ -117,6 +117,43 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : result.events) events.push_back({{"name", e.name}, {"t_s", e.t_s}});
   s["events"] = events;
+  // Stage times by name (the first occurrence), null when the stage was not reached.
+  nlohmann::json times = nlohmann::json::object();
+  for (const char* name :
+       {"line_stretch", "reefed_inflation_end", "reef_cut", "full_open", "ground", "separation"}) {
+    times[fmt::format("{}_s", name)] = nullptr;
+  }
+  for (const auto& e : result.events) {
+    nlohmann::json& slot = times[fmt::format("{}_s", e.name)];
+    if (slot.is_null()) slot = e.t_s;
+  }
+  s["event_times"] = times;
+  const sim::RunMetrics& m = result.metrics;
+  const bool landed = result.status == sim::RunStatus::kGround;
+  s["metrics"] = {
+      {"peak_riser_tension_N", m.peak_riser_tension_N},
+      {"t_peak_riser_tension_s", m.t_peak_riser_tension_s},
+      {"peak_parachute_aero_force_N", m.peak_parachute_aero_force_N},
+      {"t_peak_parachute_aero_force_s", m.t_peak_parachute_aero_force_s},
+      {"peak_payload_acceleration_g", m.peak_payload_acceleration_g},
+      {"t_peak_payload_acceleration_s", m.t_peak_payload_acceleration_s},
+      {"peak_payload_load_factor_g", m.peak_payload_load_factor_g},
+      {"t_peak_payload_load_factor_s", m.t_peak_payload_load_factor_s},
+      {"max_payload_swing_deg", m.max_payload_swing_rad * kRadToDeg},
+      {"max_parachute_swing_deg", m.max_parachute_swing_rad * kRadToDeg},
+      {"max_abs_Lcm_rate_m_per_s", m.max_cg_distance_rate_m_per_s},
+      {"alpha_limited_rows", {{"payload", m.alpha_limited_rows[0]},
+                              {"parachute", m.alpha_limited_rows[1]},
+                              {"of_rows", m.rows}}},
+      {"touchdown", landed ? nlohmann::json{{"velocity_N_m_per_s", {m.final_velocity_N.x(),
+                                                                     m.final_velocity_N.y(),
+                                                                     m.final_velocity_N.z()}},
+                                             {"vertical_speed_m_per_s", -m.final_velocity_N.x()},
+                                             {"speed_m_per_s", m.final_velocity_N.norm()},
+                                             {"east_m", m.final_east_m},
+                                             {"north_m", m.final_north_m}}
+                           : nlohmann::json(nullptr)},
+      {"note", "peaks over the output rows (output_interval_s)"}};
   return s;
 }
 

@@ -39,8 +39,7 @@ void read_environment(TableReader t, system::EnvironmentParams& env) {
                    : atm == "us76" ? models::AtmosphereKind::kUS76
                                    : models::AtmosphereKind::kNone;
   if (atm == "constant") {
-    env.constant_density_kg_per_m3 =
-        t.number("density_kg_per_m3", "kg/m^3", Range::non_negative());
+    env.constant_density_kg_per_m3 = t.number("density_kg_per_m3", "kg/m^3", Range::non_negative());
   } else if (t.has("density_kg_per_m3")) {
     t.fail("density_kg_per_m3", "only allowed with atmosphere = \"constant\"");
   }
@@ -91,7 +90,8 @@ void read_payload(TableReader t, system::PrpsParams& params) {
   p.mass_kg = t.number("mass_kg", "kg", Range::positive());
   p.inertia_B1_kg_m2 = t.inertia("inertia_kg_m2");
   p.r_J1_O1_B1_m = t.vec3("riser_attachment_m", "m");
-  if (t.has("aero")) params.aero.payload = read_aero(t.table("aero"), models::srb_coefficients_table3());
+  if (t.has("aero"))
+    params.aero.payload = read_aero(t.table("aero"), models::srb_coefficients_table3());
   t.finish();
 }
 
@@ -100,7 +100,8 @@ void read_riser(TableReader t, models::RiserParams& r) {
   r.unstretched_length_m = t.number("unstretched_length_m", "m", Range::positive());
   r.stiffness_N_per_m = t.number("stiffness_N_per_m", "N/m", Range::positive());
   r.damping_N_s_per_m = t.number_or("damping_N_s_per_m", 0.0, "N*s/m", Range::non_negative());
-  const std::string law = t.choice_or("law", "tension_only", {"tension_only", "linear_two_way", "rigid"});
+  const std::string law =
+      t.choice_or("law", "tension_only", {"tension_only", "linear_two_way", "rigid"});
   r.law = law == "rigid"            ? models::RiserLaw::kRigid
           : law == "linear_two_way" ? models::RiserLaw::kLinearTwoWay
                                     : models::RiserLaw::kTensionOnly;
@@ -129,8 +130,8 @@ void read_canopy(TableReader t, system::ParachuteParams& p) {
     t.fail("canopy_mass_kg", "expected canopy_mass_kg + lines_mass_kg > 0");
   }
   if (c.steady_radius_m >= c.line_length_m) {
-    t.fail("steady_radius_m", fmt::format("expected < line_length_m = {} m (Eq. 18: asin(r/Ls))",
-                                          c.line_length_m));
+    t.fail("steady_radius_m",
+           fmt::format("expected < line_length_m = {} m (Eq. 18: asin(r/Ls))", c.line_length_m));
   }
   p.canopy = c;
   t.finish();
@@ -195,7 +196,8 @@ void read_aero_options(TableReader t, system::AeroOptions& a) {
 void read_wake(TableReader t, system::AeroOptions& a) {
   const bool enabled = t.boolean_or("enabled", false);
   models::WakeParams w;
-  w.deficit_amplitude = t.number_or("deficit_amplitude", w.deficit_amplitude, "", Range::positive());
+  w.deficit_amplitude =
+      t.number_or("deficit_amplitude", w.deficit_amplitude, "", Range::positive());
   w.spread = t.number_or("spread", w.spread, "", Range::positive());
   w.amplitude_exponent =
       t.number_or("amplitude_exponent", w.amplitude_exponent, "", Range::positive());
@@ -208,8 +210,7 @@ void read_wake(TableReader t, system::AeroOptions& a) {
 
 // Deployment from the payload (MODEL.md section 4): sets the initial riser length and pay-out
 // speed (the ejection speed along the initial riser axis X_B2).
-void read_deployment(TableReader t, system::PrpsParams& params, system::QVec& q,
-                     system::UVec& u) {
+void read_deployment(TableReader t, system::PrpsParams& params, system::QVec& q, system::UVec& u) {
   system::DeploymentParams& d = params.deployment;
   d.enabled = t.boolean_or("enabled", false);
   if (!d.enabled) {
@@ -255,8 +256,9 @@ void read_initial(TableReader t, const models::RiserParams& riser, system::QVec&
     t.fail("psi_pay_deg", "the payload yaw must not start at +-90 deg (Euler singularity)");
   }
   if (riser.law == models::RiserLaw::kRigid && u[system::kLRiser] != 0.0) {
-    t.fail("L_riser_dot_m_per_s", "a rigid riser (riser.law = \"rigid\") cannot start lengthening; "
-                                  "expected 0");
+    t.fail("L_riser_dot_m_per_s",
+           "a rigid riser (riser.law = \"rigid\") cannot start lengthening; "
+           "expected 0");
   }
   t.finish();
 }
@@ -285,8 +287,9 @@ void read_run(TableReader t, sim::RunSettings& r, const sim::IntegratorSettings&
     r.separation_time_s = t.number("separation_time_s", "s", Range::positive());
   }
   if (integrator.method == sim::Method::kRk4 && r.output_interval_s < integrator.step_s) {
-    t.fail("output_interval_s",
-           fmt::format("expected an output interval >= integrator.step_s = {} s", integrator.step_s));
+    t.fail(
+        "output_interval_s",
+        fmt::format("expected an output interval >= integrator.step_s = {} s", integrator.step_s));
   }
   t.finish();
 }

@@ -208,15 +208,16 @@ class RunMonitor {
       ++n_hits;
     }
     // Earliest first (ties by event index, which is the detection order): insertion sort
-    for (int a = 1; a < n_hits; ++a) {
-      const int key = order_[static_cast<std::size_t>(a)];
-      int b = a - 1;
-      while (b >= 0 && pending_[static_cast<std::size_t>(order_[static_cast<std::size_t>(b)])].t >
-                           pending_[static_cast<std::size_t>(key)].t) {
-        order_[static_cast<std::size_t>(b + 1)] = order_[static_cast<std::size_t>(b)];
+    const auto n_sorted = static_cast<std::size_t>(n_hits);
+    for (std::size_t a = 1; a < n_sorted; ++a) {
+      const int key = order_[a];
+      std::size_t b = a;
+      while (b > 0 && pending_[static_cast<std::size_t>(order_[b - 1])].t >
+                          pending_[static_cast<std::size_t>(key)].t) {
+        order_[b] = order_[b - 1];
         --b;
       }
-      order_[static_cast<std::size_t>(b + 1)] = key;
+      order_[b] = key;
     }
     // Hits up to and including the first terminal one are kept; the step ends there
     double t_stop = t_new;

@@ -58,6 +58,7 @@ std::vector<Column> history_columns() {
   c.push_back({"yaw_par", "rad"});
   c.push_back({"energy_kinetic", "J"});
   c.push_back({"energy_potential", "J"});
+  append_model_columns(c);
   return c;
 }
 
@@ -88,6 +89,7 @@ void fill_row(const system::PrpsModel& model, double t, const YVec& y, const sys
   const system::Energy e = system::energy(model, y.tail<kNu>(), ws);
   row[i++] = kinetic_J;
   row[i++] = e.gravity_J + e.strain_J;
+  fill_model_columns(model, y, ws, row.data() + i);
 }
 
 // The equations of motion of a run, one type per formulation so the run loop is compiled for each
@@ -141,15 +143,16 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     const system::Workspace& ws_output = outputs.output(model, t, y);
     fill_row(model, t, y, ws_output, outputs.kinetic_J(model, y), row);
     result.history.append(row.data());
+    accumulate_metrics(model, t, y, ws_output, result.metrics);
     return true;
   };
-  std::vector<Event<kNy>> events;
+  YVec y0;
+  y0 << q0, u0;
+  std::vector<Event<kNy>> events = model_events(model, run, y0);
   if (run.stop_at_ground) {
     events.push_back({"ground", [](double, const YVec& y) { return y[system::kX0]; }, -1, true});
   }
 
-  YVec y0;
-  y0 << q0, u0;
   try {
     const IntegrationResult<kNy> r =
         integrate(rhs, 0.0, y0, run.end_time_s, integrator, events, run.output_interval_s, observer);
@@ -167,8 +170,14 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
         result.status = RunStatus::kCompleted;
         break;
       case StopReason::kTerminalEvent:
-        result.status = RunStatus::kGround;
-        result.message = fmt::format("ground contact (payload CG altitude x0 = 0) at t = {:.6f} s", r.t);
+        if (!r.events.empty() && r.events.back().name == "separation") {
+          result.status = RunStatus::kCompleted;
+          result.message = fmt::format("separation at t = {:.6f} s", r.t);
+        } else {
+          result.status = RunStatus::kGround;
+          result.message =
+              fmt::format("ground contact (payload CG altitude x0 = 0) at t = {:.6f} s", r.t);
+        }
         break;
       case StopReason::kMaxSteps:
         result.status = RunStatus::kStepBudget;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "prps/sim/integrator.hpp"
+#include "prps/sim/run_metrics.hpp"
 #include "prps/sim/time_history.hpp"
 #include "prps/system/prps_model.hpp"
 
@@ -46,6 +47,7 @@ struct RunResult {
   long rhs_evaluations = 0;
   double wall_time_s = 0.0;
   std::vector<RunEvent> events;
+  RunMetrics metrics;
   TimeHistory history;
 };
 

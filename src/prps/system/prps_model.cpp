@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/LU>
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "prps/math/rotations.hpp"
 
@@ -185,7 +185,8 @@ void update_air(const PrpsModel& model, Workspace& ws) {
   ModelInputs& in = ws.inputs;
   for (int k = 0; k < kNb; ++k) {
     const double h = ws.kin[k].cg.r_N.x();
-    if (k != kParachute || !model.canopy()) in.density_kg_per_m3[k] = model.air(h).density_kg_per_m3;
+    if (k != kParachute || !model.canopy())
+      in.density_kg_per_m3[k] = model.air(h).density_kg_per_m3;
     in.wind_N[k] = model.wind().velocity_N(h);
   }
 }
@@ -231,8 +232,8 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
       const double speed = v_air_O1_N.norm();
       const double z = speed > 0.0 ? -(r_ref_N - b1.cg.r_N).dot(v_air_O1_N) / speed : 0.0;
       const double radius = model.canopy() ? in.canopy.radius_m : 0.0;
-      in.wake_ratio = models::wake_dynamic_pressure_ratio(*p.aero.wake, radius, z)
-                          .dynamic_pressure_ratio;
+      in.wake_ratio =
+          models::wake_dynamic_pressure_ratio(*p.aero.wake, radius, z).dynamic_pressure_ratio;
     }
     models::AeroInput a;
     a.v_air_B_m_per_s = b3.C_N_B.transpose() * v_air_N;

@@ -25,19 +25,19 @@
 namespace prps::system {
 
 struct PayloadParams {
-  double mass_kg = 0.0;                          // m1
-  Mat3 inertia_B1_kg_m2 = Mat3::Zero();          // I_B1/O1
-  Vec3 r_J1_O1_B1_m = Vec3::Zero();              // riser attachment from the payload CG
+  double mass_kg = 0.0;                  // m1
+  Mat3 inertia_B1_kg_m2 = Mat3::Zero();  // I_B1/O1
+  Vec3 r_J1_O1_B1_m = Vec3::Zero();      // riser attachment from the payload CG
 };
 
 /// Parachute mass properties. Without a canopy model they are the constant inputs below; with
 /// one (`canopy`) they follow the inflation factor and the air density (Eqs. 17, 35, 37-38) and
 /// the constant inputs are unused.
 struct ParachuteParams {
-  double mass_kg = 0.0;           // m3 = mC + mL: the mass gravity acts on
-  double apparent_mass_kg = 0.0;  // m3A, added to the translational mass only (Eq. 34a)
+  double mass_kg = 0.0;                  // m3 = mC + mL: the mass gravity acts on
+  double apparent_mass_kg = 0.0;         // m3A, added to the translational mass only (Eq. 34a)
   Mat3 inertia_B3_kg_m2 = Mat3::Zero();  // I_B3/O3
-  double cg_distance_m = 0.0;     // Lcm: O3 = J2 + Lcm X_B3 (Eq. 17)
+  double cg_distance_m = 0.0;            // Lcm: O3 = J2 + Lcm X_B3 (Eq. 17)
   std::optional<models::CanopyParams> canopy;  // variable mass properties (MODEL.md section 3)
   /// Switch (MODEL.md section 3): translational mass m3 + mI + m3A instead of m3 + m3A.
   bool included_mass_in_translation = false;
@@ -48,10 +48,10 @@ struct ParachuteParams {
 struct EnvironmentParams {
   double gravity_m_per_s2 = 9.80665;
   models::AtmosphereKind atmosphere = models::AtmosphereKind::kNone;
-  models::TropicalAtmosphereParams tropical;          // for kIndianTropical
-  std::optional<double> constant_density_kg_per_m3;   // uniform air (overrides `atmosphere`)
-  std::vector<models::WindPoint> wind;                // empty: calm
-  double launch_azimuth_rad = 0.0;                    // psi_L (MODEL.md section 1)
+  models::TropicalAtmosphereParams tropical;         // for kIndianTropical
+  std::optional<double> constant_density_kg_per_m3;  // uniform air (overrides `atmosphere`)
+  std::vector<models::WindPoint> wind;               // empty: calm
+  double launch_azimuth_rad = 0.0;                   // psi_L (MODEL.md section 1)
 };
 
 /// Aerodynamics of both bodies (Eqs. 30, 39; MODEL.md section 4). An absent body has none.
@@ -103,13 +103,13 @@ inline constexpr std::array<const char*, kNumLoadSources> kLoadSourceNames{
 
 /// Every model input and output of one evaluation, kept for output (DESIGN rule 9).
 struct ModelInputs {
-  double f_inf = 1.0;             // Eq. 33
+  double f_inf = 1.0;  // Eq. 33
   double f_inf_rate_per_s = 0.0;
   models::InflationStage stage = models::InflationStage::kFullOpen;
-  std::array<double, kNb> density_kg_per_m3{};  // at each CG (MODEL.md section 3)
-  std::array<Vec3, kNb> wind_N{};               // wind velocity at each CG
+  std::array<double, kNb> density_kg_per_m3{};      // at each CG (MODEL.md section 3)
+  std::array<Vec3, kNb> wind_N{};                   // wind velocity at each CG
   double density_rate_parachute_kg_per_m3_s = 0.0;  // rho_dot = drho/dh hdot at O3
-  models::CanopyProperties canopy;  // when the canopy model is on
+  models::CanopyProperties canopy;                  // when the canopy model is on
   double cg_distance_rate_m_per_s = 0.0;  // Lcm_dot (neglected in the kinematics, MODEL.md 2)
   double wake_ratio = 1.0;                // Q_par / Q_inf (Eq. 31)
   models::AeroLoads aero_payload;

@@ -1,0 +1,33 @@
+// Wall time of whole runs of the paper's two cases (issue 3, item 7). The paper reports 1.33 s per
+// SRB simulation (Table 4, Kane); the target is at least 100x faster.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+
+namespace {
+
+void run_scenario(benchmark::State& state, const char* name) {
+  const prps::io::Scenario sc =
+      prps::io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+  const prps::system::PrpsModel model(sc.params);
+  for (auto _ : state) {
+    prps::sim::RunResult r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    benchmark::DoNotOptimize(r.t_final_s);
+    state.counters["steps"] = static_cast<double>(r.steps);
+  }
+}
+
+void BM_SrbValidationRun(benchmark::State& state) {
+  run_scenario(state, "srb_validation");
+}
+void BM_EndToEndRun(benchmark::State& state) {
+  run_scenario(state, "end_to_end");
+}
+
+BENCHMARK(BM_SrbValidationRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EndToEndRun)->Unit(benchmark::kMillisecond);
+
+}  // namespace

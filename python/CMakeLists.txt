@@ -1,0 +1,33 @@
+# The Python module `prps` (issue 7): a package folder build/python/prps holding __init__.py (from
+# src/prps, not python/prps, so scripts in python/ never import the sources by mistake) and
+# the compiled extension prps._core, so `PYTHONPATH=build/python /usr/bin/python3 -c "import prps"`.
+
+# The python3 first on PATH may be a pyenv build without NumPy; the system one has the Debian
+# packages (python3-numpy, python3-pytest), so prefer it unless the caller chose another.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python COMPONENTS Interpreter Development REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
+set(PRPS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+
+file(GLOB PRPS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# NO_EXTRAS: no LTO, so the link is quick and quiet; the numerics are in prps_lib anyway.
+pybind11_add_module(prps_python MODULE NO_EXTRAS ${PRPS_PYTHON_SOURCES})
+target_link_libraries(prps_python PRIVATE prps_lib prps_warnings)
+set_target_properties(prps_python PROPERTIES OUTPUT_NAME _core
+                                             LIBRARY_OUTPUT_DIRECTORY ${PRPS_PYTHON_DIR}/prps)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py ${PRPS_PYTHON_DIR}/prps/__init__.py
+               COPYONLY)
+
+if(PRPS_BUILD_TESTS)
+  # The tests compare against the CLI, so they get its path; no cache or bytecode in the sources.
+  add_test(NAME python_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(
+    python_tests PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PRPS_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;PRPS_CLI=$<TARGET_FILE:prps>;PRPS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,333 @@
+// The Python module prps._core (re-exported as `prps`): scenarios edited by key path with the
+// CLI's validation, simulations returning NumPy views of the time history, and the equations of
+// motion at a state. Thin like the CLI: everything numerical is the C++ library's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "conversions.hpp"
+#include "editable_scenario.hpp"
+#include "prps/io/eom_report.hpp"
+#include "prps/io/output_files.hpp"
+#include "prps/io/toml_reader.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace py = pybind11;
+
+namespace prps::python {
+
+namespace {
+
+/// A finished run: the C++ result (for the CSV and the summary, exactly as the CLI writes them)
+/// and the history converted once to the CSV's units, which the NumPy arrays view.
+struct Result {
+  io::Scenario scenario;
+  sim::RunResult run;
+  std::vector<std::string> columns;
+  std::vector<double> data;  // row-major, rows x columns, CSV units
+
+  std::size_t rows() const { return columns.empty() ? 0 : data.size() / columns.size(); }
+};
+
+std::unique_ptr<Result> run_simulation(const EditableScenario& scenario) {
+  auto r = std::make_unique<Result>();
+  // A copy under the GIL: another Python thread may edit the scenario while this one runs.
+  r->scenario = scenario.spec();
+  {
+    py::gil_scoped_release release;
+    const io::Scenario& sc = r->scenario;
+    const system::PrpsModel model(sc.params);
+    r->run = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    const sim::TimeHistory& h = r->run.history;
+    const std::size_t n = h.columns().size();
+    std::vector<double> scale(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      r->columns.push_back(io::output_column_name(h.columns()[j]));
+      scale[j] = io::output_column_scale(h.columns()[j]);
+    }
+    // The same products history_csv prints, so the arrays equal the CSV's numbers bit for bit.
+    r->data = h.data();
+    for (std::size_t k = 0; k < r->data.size(); ++k) r->data[k] *= scale[k % n];
+  }
+  return r;
+}
+
+double simulate_cpp_only_seconds(const EditableScenario& scenario, int repeats) {
+  const io::Scenario sc = scenario.spec();
+  py::gil_scoped_release release;
+  long steps = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < repeats; ++i) {
+    const system::PrpsModel model(sc.params);
+    steps += sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run).steps;
+  }
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+  // The step count keeps the loop observable; a run without steps would time nothing.
+  if (repeats > 0 && steps == 0) throw std::runtime_error("the scenario ran no steps");
+  return elapsed.count();
+}
+
+// A read-only view of `n` doubles at `stride` elements apart, kept alive by `owner`.
+py::array view(const double* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides,
+               py::handle owner) {
+  py::array a(py::dtype::of<double>(), std::move(shape), std::move(strides), data, owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+py::array column_view(py::object self, std::size_t j) {
+  const Result& r = self.cast<const Result&>();
+  const auto stride = static_cast<py::ssize_t>(r.columns.size() * sizeof(double));
+  return view(r.data.data() + j, {static_cast<py::ssize_t>(r.rows())}, {stride}, self);
+}
+
+std::size_t column_index(const Result& r, const std::string& name) {
+  for (std::size_t j = 0; j < r.columns.size(); ++j) {
+    if (r.columns[j] == name) return j;
+  }
+  std::string hint;
+  std::size_t best = 4;
+  for (const std::string& c : r.columns) {
+    const std::size_t d = io::edit_distance(name, c);
+    if (d < best) {
+      best = d;
+      hint = fmt::format(" (did you mean '{}'?)", c);
+    }
+  }
+  throw py::key_error(fmt::format("no column '{}'{}; see Result.columns", name, hint));
+}
+
+template <int N>
+Vec<N> state_vector(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                    const char* what) {
+  if (a.ndim() != 1 || a.size() != N) {
+    throw py::value_error(fmt::format(
+        "{}: expected {} values in the order of prps.{}_NAMES (docs/notation.md), got shape ({})",
+        what, N, what, fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
+  }
+  Vec<N> v;
+  for (int i = 0; i < N; ++i) v[i] = a.at(i);
+  return v;
+}
+
+template <std::size_t N>
+py::array_t<double> named_array(const nlohmann::json& obj,
+                                const std::array<std::string_view, N>& names) {
+  py::array_t<double> a(static_cast<py::ssize_t>(N));
+  for (std::size_t i = 0; i < N; ++i) a.mutable_at(i) = obj.at(std::string(names[i])).get<double>();
+  return a;
+}
+
+py::dict eom(const EditableScenario& scenario,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& q,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& u, double t) {
+  const system::QVec qv = state_vector<system::kNq>(q, "Q");
+  const system::UVec uv = state_vector<system::kNu>(u, "U");
+  const system::PrpsModel model(scenario.spec().params);
+  const nlohmann::json report = io::eom_report(model, t, qv, uv);
+  py::dict out = to_python(report, true).cast<py::dict>();
+  // The state vectors in q and u order rather than keyed by name.
+  out["q"] = named_array(report.at("q"), system::kQNames);
+  out["u"] = named_array(report.at("u"), system::kUNames);
+  out["qdot"] = named_array(report.at("qdot"), system::kQNames);
+  out["udot"] = named_array(report.at("udot"), system::kUNames);
+  return out;
+}
+
+py::tuple names_tuple(const auto& names) {
+  py::list l;
+  for (auto n : names) l.append(py::str(std::string(n)));
+  return py::tuple(l);
+}
+
+void set_items(EditableScenario& sc, const py::dict& items) {
+  std::vector<std::pair<std::string, ValueHolder>> values;
+  for (auto [key, value] : items) {
+    const std::string path = py::str(key).cast<std::string>();
+    values.emplace_back(path, to_toml_value(value, path));
+  }
+  sc.set(std::move(values));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "prps: 12-DoF Parachute-Riser-Payload System simulator (matrix-form Kane)";
+  m.attr("__version__") = PRPS_VERSION;
+  m.attr("Q_NAMES") = names_tuple(system::kQNames);
+  m.attr("U_NAMES") = names_tuple(system::kUNames);
+
+  py::register_exception<io::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<system::DynamicsError>(m, "DynamicsError", PyExc_RuntimeError);
+
+  py::class_<EditableScenario>(m, "Scenario", R"doc(
+A scenario (docs/scenario.md), validated exactly as `prps run` validates it.
+
+Values are read and set by dotted key path: sc["riser.stiffness_N_per_m"] = 2e6. Every set
+re-validates the whole scenario; an invalid value or an unknown key raises prps.ScenarioError
+with the CLI's message and leaves the scenario unchanged. Values are in the file's units
+(angles in degrees, as the keys say).)doc")
+      .def_static(
+          "load",
+          [](const std::filesystem::path& path) { return EditableScenario::load(path.string()); },
+          py::arg("path"), "Reads a scenario file; the path names it in messages.")
+      .def_static("from_toml", &EditableScenario::from_toml, py::arg("text"),
+                  py::arg("name") = "<text>",
+                  "Parses TOML text; `name` stands for the file in messages.")
+      .def_property_readonly(
+          "name", [](const EditableScenario& sc) { return sc.spec().name; }, "[scenario] name")
+      .def_property_readonly("source", &EditableScenario::source,
+                             "The file (or name) the scenario came from")
+      .def(
+          "__getitem__",
+          [](const EditableScenario& sc, const std::string& path) {
+            const toml::node* node = sc.find(path);
+            if (!node) {
+              throw py::key_error(fmt::format(
+                  "'{}' is not set in the scenario (its default applies, see docs/scenario.md)",
+                  path));
+            }
+            return to_python(*node);
+          },
+          py::arg("path"))
+      .def(
+          "__setitem__",
+          [](EditableScenario& sc, const std::string& path, py::handle value) {
+            std::vector<std::pair<std::string, ValueHolder>> values;
+            values.emplace_back(path, to_toml_value(value, path));
+            sc.set(std::move(values));
+          },
+          py::arg("path"), py::arg("value"))
+      .def(
+          "__delitem__",
+          [](EditableScenario& sc, const std::string& path) {
+            if (!sc.find(path))
+              throw py::key_error(fmt::format("'{}' is not set in the scenario", path));
+            sc.erase(path);
+          },
+          py::arg("path"), "Removes a key, so its default applies again.")
+      .def("__contains__", [](const EditableScenario& sc,
+                              const std::string& path) { return sc.find(path) != nullptr; })
+      .def("__iter__", [](const EditableScenario& sc) { return py::iter(py::cast(sc.keys())); })
+      .def("__len__", [](const EditableScenario& sc) { return sc.keys().size(); })
+      .def("keys", &EditableScenario::keys, "Dotted paths of every value set in the document.")
+      .def("update", &set_items, py::arg("items"),
+           "Sets several {path: value} at once, validated together (for changes that are only "
+           "consistent jointly, e.g. integrator.method and integrator.step_s).")
+      .def("to_toml", &EditableScenario::to_toml, "The current document as TOML text.")
+      .def("copy", [](const EditableScenario& sc) { return EditableScenario(sc); })
+      .def("__copy__", [](const EditableScenario& sc) { return EditableScenario(sc); })
+      .def(
+          "__deepcopy__", [](const EditableScenario& sc, py::dict) { return EditableScenario(sc); },
+          py::arg("memo"))
+      .def("__repr__", [](const EditableScenario& sc) {
+        return fmt::format("<prps.Scenario '{}' from '{}'>", sc.spec().name, sc.source());
+      });
+
+  py::class_<Result>(m, "Result", R"doc(
+The outcome of prps.simulate: the time history and the run summary.
+
+Arrays are read-only NumPy views, never copies, of one row-major buffer the Result owns (the
+history converted once to the CSV's units when the run ends). Columns are named and scaled as in
+history.csv: the unit is in the name and angles are in degrees
+(theta_pay_deg, p_pay_deg_per_s), everything else SI. summary and events are summary.json's;
+q_final and u_final are in SI (rad, rad/s, m, m/s) like summary["final"].)doc")
+      .def_property_readonly(
+          "columns", [](const Result& r) { return r.columns; },
+          "Column names with units, as in history.csv")
+      .def_property_readonly(
+          "data",
+          [](py::object self) {
+            const Result& r = self.cast<const Result&>();
+            const auto n = static_cast<py::ssize_t>(r.columns.size());
+            return view(r.data.data(), {static_cast<py::ssize_t>(r.rows()), n},
+                        {n * static_cast<py::ssize_t>(sizeof(double)), sizeof(double)}, self);
+          },
+          "rows x columns, CSV units")
+      .def_property_readonly(
+          "time", [](py::object self) { return column_view(self, 0); }, "t [s]")
+      .def(
+          "__getitem__",
+          [](py::object self, const std::string& name) {
+            return column_view(self, column_index(self.cast<const Result&>(), name));
+          },
+          py::arg("column"), "One column by its CSV name, e.g. r['riser_tension_N'].")
+      .def("__contains__",
+           [](const Result& r, const std::string& name) {
+             return std::find(r.columns.begin(), r.columns.end(), name) != r.columns.end();
+           })
+      .def("__len__", &Result::rows, "Number of output rows")
+      .def_property_readonly(
+          "status", [](const Result& r) { return std::string(sim::to_string(r.run.status)); },
+          "completed, ground, diverged, singularity or step_budget")
+      .def_property_readonly(
+          "ok",
+          [](const Result& r) {
+            return r.run.status == sim::RunStatus::kCompleted ||
+                   r.run.status == sim::RunStatus::kGround;
+          },
+          "True for the successful statuses (completed, ground)")
+      .def_property_readonly("message", [](const Result& r) { return r.run.message; })
+      .def_property_readonly("t_final_s", [](const Result& r) { return r.run.t_final_s; })
+      .def_property_readonly(
+          "q_final",
+          [](const Result& r) { return py::array_t<double>(system::kNq, r.run.q_final.data()); },
+          "Final coordinates, SI, in the order of prps.Q_NAMES")
+      .def_property_readonly(
+          "u_final",
+          [](const Result& r) { return py::array_t<double>(system::kNu, r.run.u_final.data()); },
+          "Final speeds, SI, in the order of prps.U_NAMES")
+      .def_property_readonly(
+          "summary",
+          [](const Result& r) { return to_python(io::run_summary(r.scenario, r.run, true)); },
+          "summary.json as a dict (including statistics.wall_time_s)")
+      .def_property_readonly(
+          "events",
+          [](const Result& r) {
+            return to_python(io::run_summary(r.scenario, r.run, false).at("events"));
+          },
+          "[{'name': ..., 't_s': ...}] in order, as in summary.json")
+      .def(
+          "to_csv",
+          [](const Result& r, const std::filesystem::path& path) {
+            io::write_file_atomically(path.string(), io::history_csv(r.run.history));
+          },
+          py::arg("path"), "Writes history.csv, byte for byte what `prps run` writes.")
+      .def("__repr__", [](const Result& r) {
+        return fmt::format("<prps.Result {} at t = {} s, {} rows x {} columns>",
+                           sim::to_string(r.run.status), r.run.t_final_s, r.rows(),
+                           r.columns.size());
+      });
+
+  m.def("simulate", &run_simulation, py::arg("scenario"), R"doc(
+Simulates the scenario as `prps run` does (same numbers, bit for bit) and returns a Result.
+A diverging or singular run is not an exception: Result.status says what happened. The GIL is
+released while the simulation runs.)doc");
+
+  m.def("eom", &eom, py::arg("scenario"), py::arg("q"), py::arg("u"), py::arg("t") = 0.0, R"doc(
+The equations of motion at one state: what `prps eom` prints, as a dict. q and u are 12 values
+each in SI units (rad, rad/s, m, m/s) in the order of prps.Q_NAMES and prps.U_NAMES; in the result
+q, u, qdot, udot are arrays in that order, mass_matrix is 12 x 12 (u order), params and loads are
+dicts with arrays for vectors and matrices. Raises prps.DynamicsError at the attitude
+singularity.)doc");
+
+  m.def("_simulate_cpp_only_seconds", &simulate_cpp_only_seconds, py::arg("scenario"),
+        py::arg("repeats"),
+        "Benchmark helper: wall seconds of `repeats` model builds and simulations in C++ alone, "
+        "the same calls prps.simulate makes, without any Python in the loop.");
+}
+
+}  // namespace prps::python

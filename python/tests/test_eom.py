@@ -1,0 +1,66 @@
+"""prps.eom gives what `prps eom` prints, as NumPy arrays."""
+
+import json
+
+import numpy as np
+import pytest
+
+import prps
+from conftest import SCENARIOS, load_json, run_cli
+
+# A state where every coordinate and speed is non-zero (SI: rad, rad/s, m, m/s).
+Q = np.array([0.3, 0.05, 0.1, 0.04, -0.03, 0.06, 0.02, 0.5, 1500.0, 3.0, -2.0, 20.2])
+U = np.array([0.02, -0.01, 0.015, 0.03, -0.02, 0.05, -0.03, 0.1, -55.0, 2.0, 1.0, 0.4])
+
+
+def assert_same(python, cli, where="eom"):
+    if isinstance(cli, dict):
+        assert isinstance(python, dict) and python.keys() == cli.keys(), where
+        for k in cli:
+            assert_same(python[k], cli[k], f"{where}.{k}")
+    elif isinstance(cli, list):
+        assert isinstance(python, np.ndarray), where
+        assert np.array_equal(python, np.array(cli, dtype=float)), where
+    else:
+        assert python == cli, where
+
+
+@pytest.mark.parametrize("name", SCENARIOS)
+def test_eom_matches_cli(name, tmp_path):
+    path = f"scenarios/{name}"
+    if run_cli("check", path).returncode != 0:
+        pytest.skip(f"{name} does not validate (covered by test_cli_equivalence)")
+    state = tmp_path / "state.json"
+    state.write_text(json.dumps({"q": dict(zip(prps.Q_NAMES, Q.tolist())),
+                                 "u": dict(zip(prps.U_NAMES, U.tolist()))}))
+    proc = run_cli("eom", path, "--state", state, "--time", 0.7)
+    assert proc.returncode == 0, proc.stderr
+    cli = json.loads(proc.stdout)
+
+    python = prps.eom(prps.Scenario.load(path), Q, U, t=0.7)
+    for key in ("q", "u", "qdot", "udot"):
+        names = prps.Q_NAMES if key in ("q", "qdot") else prps.U_NAMES
+        assert python[key].shape == (12,)
+        assert list(python[key]) == [cli[key][n] for n in names], key
+    assert python["mass_matrix"].shape == (12, 12)
+    rest = {k: v for k, v in cli.items() if k not in ("q", "u", "qdot", "udot")}
+    assert_same({k: python[k] for k in rest}, rest)
+    assert python["loads"]["parachute"]["gravity"]["force_N"].shape == (3,)
+    assert python["params"]["I1"].shape == (3, 3)
+
+
+def test_eom_state_size_is_checked():
+    sc = prps.Scenario.load("scenarios/vacuum_check.toml")
+    with pytest.raises(ValueError, match=r"Q: expected 12 values .* got shape \(11\)"):
+        prps.eom(sc, Q[:11], U)
+    with pytest.raises(ValueError, match="U: expected 12 values"):
+        prps.eom(sc, Q, U.reshape(3, 4))
+    # Any sequence of 12 numbers will do.
+    assert np.array_equal(prps.eom(sc, Q.tolist(), tuple(U))["udot"], prps.eom(sc, Q, U)["udot"])
+
+
+def test_eom_singularity_raises():
+    q = Q.copy()
+    q[1] = np.pi / 2  # psi_pay = 90 deg
+    with pytest.raises(prps.DynamicsError):
+        prps.eom(prps.Scenario.load("scenarios/vacuum_check.toml"), q, U)

@@ -1,0 +1,148 @@
+// Physical checks of the full model (issue 3, item 6): terminal descent speed, riser stretch,
+// a closed parachute, and regression of the two paper cases' summary values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace prps::system {
+namespace {
+
+io::Scenario scenario(const std::string& name) {
+  return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+}
+
+// The SRB case in uniform air, hanging straight (all angles 0), so the only equilibrium is the
+// terminal descent: weight = drag.
+io::Scenario uniform_air_srb(double density) {
+  io::Scenario sc = scenario("srb_validation");
+  sc.params.environment.constant_density_kg_per_m3 = density;
+  sc.q0[kThetaPay] = 0.0;
+  sc.run.stop_at_ground = false;
+  sc.run.end_time_s = 60.0;
+  sc.run.output_interval_s = 1.0;
+  return sc;
+}
+
+TEST(PhysicsDescent, TerminalSpeedMatchesWeightOverDrag) {
+  const double rho = 1.0;
+  const io::Scenario sc = uniform_air_srb(rho);
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const PrpsParams& p = sc.params;
+  const double g = p.environment.gravity_m_per_s2;
+  const double weight =
+      (p.payload.mass_kg + p.riser.mass_kg + model.canopy()->parachute_mass_kg()) * g;
+  // Sum of C_A(0) S over both bodies (Eq. 39 at alpha_T = 0, f_inf = 1).
+  const double cas = p.aero.payload->coefficients.axial(0.0) * p.aero.payload->ref_area_m2 +
+                     p.aero.parachute->coefficients.axial(0.0) * p.aero.parachute->ref_area_m2;
+  const double v_terminal = std::sqrt(2.0 * weight / (rho * cas));
+  EXPECT_NEAR(-r.u_final[kX0], v_terminal, 0.005 * v_terminal);
+}
+
+// Averaged over the last 20 s of the descent the damper's share zeta Ldot averages out, so the
+// mean stretch is the mean tension over K (the descent settles to a small residual oscillation).
+TEST(PhysicsDescent, SteadyRiserStretchIsTensionOverStiffness) {
+  io::Scenario sc = uniform_air_srb(1.0);
+  sc.run.output_interval_s = 0.005;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const auto& h = r.history;
+  const std::size_t it = h.index("t"), il = h.index("riser_length"), iT = h.index("riser_tension");
+  double sum_stretch = 0.0, sum_tension = 0.0;
+  long n = 0;
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    if (h.at(i, it) < 40.0) continue;
+    sum_stretch += h.at(i, il) - sc.params.riser.unstretched_length_m;
+    sum_tension += h.at(i, iT);
+    ++n;
+  }
+  ASSERT_GT(n, 100);
+  const double stretch = sum_stretch / static_cast<double>(n);
+  EXPECT_NEAR(stretch, sum_tension / static_cast<double>(n) / sc.params.riser.stiffness_N_per_m,
+              0.01 * stretch);
+}
+
+// A closed parachute (f_inf = 0: inflation far in the future) carries no load: with the riser
+// just unloaded the payload decelerates by its own drag only.
+TEST(PhysicsDescent, ClosedParachuteLeavesThePayloadAlone) {
+  io::Scenario sc = uniform_air_srb(1.1);
+  models::InflationParams f;
+  f.line_stretch_time_s = 1e6;
+  sc.params.parachute.inflation = f;
+  sc.q0[kLRiser] = sc.params.riser.unstretched_length_m;
+  const PrpsModel model(sc.params);
+  Workspace ws;
+  evaluate(model, 0.0, sc.q0, sc.u0, ws);
+  EXPECT_EQ(ws.inputs.f_inf, 0.0);
+  EXPECT_EQ(ws.inputs.aero_force_parachute_N.norm(), 0.0);
+  const models::AeroParams& a = *sc.params.aero.payload;
+  const double v = -sc.u0[kX0];
+  const double drag = 0.5 * 1.1 * v * v * a.ref_area_m2 * a.coefficients.axial(0.0);
+  const double g = sc.params.environment.gravity_m_per_s2;
+  EXPECT_NEAR(ws.udot[kX0], -g + drag / sc.params.payload.mass_kg, 1e-9 * g);
+}
+
+// Golden summary values of the two paper cases (measured with these scenarios; rel. tolerance
+// 1e-3: the adaptive integrator at rel_tol 1e-7 reproduces them to ~1e-6 across compilers).
+struct Golden {
+  const char* name;
+  double expected;
+  double actual;
+};
+
+void expect_goldens(const std::string& case_name, const std::vector<Golden>& rows) {
+  bool ok = true;
+  std::string table =
+      fmt::format("{:<34} {:>16} {:>16} {:>10}\n", "value", "golden", "actual", "rel");
+  for (const Golden& g : rows) {
+    const double rel = std::abs(g.actual - g.expected) / std::max(std::abs(g.expected), 1e-12);
+    ok = ok && rel <= 1e-3;
+    table += fmt::format("{:<34} {:>16.8g} {:>16.8g} {:>10.2e}{}\n", g.name, g.expected, g.actual,
+                         rel, rel <= 1e-3 ? "" : "  <-- FAIL");
+  }
+  EXPECT_TRUE(ok) << case_name << " regression:\n" << table;
+}
+
+TEST(PhysicsRegression, SrbValidationSummary) {
+  const io::Scenario sc = scenario("srb_validation");
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kGround) << r.message;
+  const sim::RunMetrics& m = r.metrics;
+  expect_goldens("srb_validation",
+                 {{"ground time [s]", 38.2661, r.t_final_s},
+                  {"touchdown vertical speed [m/s]", 44.186363, -m.final_velocity_N.x()},
+                  {"peak riser tension [N]", 1047464.8, m.peak_riser_tension_N},
+                  {"max parachute swing [deg]", 20.0, m.max_parachute_swing_rad * kRadToDeg}});
+}
+
+TEST(PhysicsRegression, EndToEndSummary) {
+  const io::Scenario sc = scenario("end_to_end");
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kGround) << r.message;
+  const sim::RunMetrics& m = r.metrics;
+  ASSERT_FALSE(r.events.empty());
+  EXPECT_EQ(r.events.front().name, "line_stretch");
+  expect_goldens("end_to_end",
+                 {{"line stretch [s]", 1.280053731, r.events.front().t_s},
+                  {"ground time [s]", 33.19605, r.t_final_s},
+                  {"touchdown vertical speed [m/s]", 44.561825, -m.final_velocity_N.x()},
+                  {"landing point east [m]", 255.55295, m.final_east_m},
+                  {"peak riser tension [N]", 1392895.2, m.peak_riser_tension_N},
+                  {"peak parachute aero force [N]", 1287463.8, m.peak_parachute_aero_force_N},
+                  {"peak payload load factor [g]", 2.0719347, m.peak_payload_load_factor_g}});
+}
+
+}  // namespace
+}  // namespace prps::system
