@@ -83,20 +83,28 @@ models::AtmosphereSample PrpsModel::air(double altitude_m) const {
 
 namespace {
 
-// Altitude of the parachute CG for a CG distance Lcm, from the joint rotations alone (Eqs. 4-6,
-// 15): the density there sets the mass properties that in turn place the CG.
-double parachute_cg_altitude(const PrpsParams& p, const QVec& q, double cg_distance_m) {
+// Altitude of J2 and the vertical component of X_B3 from the joint rotations alone (Eqs. 4-6,
+// 15): the parachute CG is at altitude h_J2 + Lcm x3, and the density there sets the mass
+// properties that in turn place the CG.
+struct ParachuteVertical {
+  double h_J2_m = 0.0;
+  double x3 = 0.0;  // X_N component of X_B3
+  double altitude_m(double cg_distance_m) const { return h_J2_m + cg_distance_m * x3; }
+};
+
+ParachuteVertical parachute_vertical(const PrpsParams& p, const QVec& q) {
   const Mat3 C_N_B1 = math::rot_y(q[kThetaPay]) * math::rot_z(q[kPsiPay]) * math::rot_x(q[kPhiPay]);
   const Mat3 C_N_B2 = C_N_B1 * math::rot_y(q[kThetaRiser]) * math::rot_z(q[kPsiRiser]);
-  const Mat3 C_N_B3 =
-      C_N_B2 * math::rot_y(q[kThetaPar]) * math::rot_x(q[kPhiPar]) * math::rot_z(q[kPsiPar]);
-  return q[kX0] + C_N_B1.row(0).dot(p.payload.r_J1_O1_B1_m) + q[kLRiser] * C_N_B2(0, 0) +
-         cg_distance_m * C_N_B3(0, 0);
+  const Vec3 x_B3_B2 =
+      math::rot_y(q[kThetaPar]) * (math::rot_x(q[kPhiPar]) * math::rot_z(q[kPsiPar]).col(0));
+  return {q[kX0] + C_N_B1.row(0).dot(p.payload.r_J1_O1_B1_m) + q[kLRiser] * C_N_B2(0, 0),
+          C_N_B2.row(0).dot(x_B3_B2)};
 }
 
 // Inflation factor (Eq. 33) and the parachute's mass properties at this time and state: the
 // canopy model at the density of the parachute CG (one fixed-point pass: Lcm from the density at
-// J2 + Lcm(rho(J2)) X_B3; the remaining error is dLcm/drho * drho/dh * dLcm, below 1e-6 m).
+// J2 + Lcm(rho(J2)) X_B3; the remaining error is dLcm/drho * drho/dh * dLcm, below 1e-6 m). The
+// density gradient of that sample serves the density rate at O3 (same order of approximation).
 void update_parachute_model(const PrpsModel& model, double t, const QVec& q, Workspace& ws) {
   const PrpsParams& p = model.params();
   ModelInputs& in = ws.inputs;
@@ -108,10 +116,12 @@ void update_parachute_model(const PrpsModel& model, double t, const QVec& q, Wor
   }
   if (!model.canopy()) return;  // constant mass properties: the density is taken at O3 later
   const models::CanopyModel& canopy = *model.canopy();
-  const double rho_j2 = model.air(parachute_cg_altitude(p, q, 0.0)).density_kg_per_m3;
+  const ParachuteVertical vertical = parachute_vertical(p, q);
+  const double rho_j2 = model.air(vertical.altitude_m(0.0)).density_kg_per_m3;
   const double lcm_guess = canopy.evaluate(in.f_inf, rho_j2).cm_distance_m;
-  in.density_kg_per_m3[kParachute] =
-      model.air(parachute_cg_altitude(p, q, lcm_guess)).density_kg_per_m3;
+  const models::AtmosphereSample at_cg = model.air(vertical.altitude_m(lcm_guess));
+  in.density_kg_per_m3[kParachute] = at_cg.density_kg_per_m3;
+  in.density_gradient_parachute_kg_per_m4 = at_cg.density_gradient_kg_per_m4;
   in.canopy = canopy.evaluate(in.f_inf, in.density_kg_per_m3[kParachute]);
 }
 
@@ -146,10 +156,13 @@ void update_mass_properties(const PrpsModel& model, const QVec& q, const UVec& u
 void update_mass_rates(const PrpsModel& model, Workspace& ws) {
   ModelInputs& in = ws.inputs;
   const auto& o3 = ws.kin[kParachute].cg;
-  in.density_rate_parachute_kg_per_m3_s =
-      model.air(o3.r_N.x()).density_gradient_kg_per_m4 * o3.v_N.x();
+  if (!model.canopy()) {
+    in.density_rate_parachute_kg_per_m3_s =
+        model.air(o3.r_N.x()).density_gradient_kg_per_m4 * o3.v_N.x();
+    return;
+  }
+  in.density_rate_parachute_kg_per_m3_s = in.density_gradient_parachute_kg_per_m4 * o3.v_N.x();
   multibody::BodyInertia& parachute = ws.inertia[kParachute];
-  if (!model.canopy()) return;
   const models::CanopyProperties& c = in.canopy;
   const double fdot = in.f_inf_rate_per_s, rhodot = in.density_rate_parachute_kg_per_m3_s;
   double mdot = c.apparent_mass.rate(fdot, rhodot);
@@ -180,10 +193,11 @@ multibody::BodyLoad load_at_point(const Vec3& force_N, const Vec3& point_N,
   return load;
 }
 
-// Air at each CG: density (MODEL.md section 3) and wind (MODEL.md section 4).
+// Air at the payload and parachute CGs: density (MODEL.md section 3) and wind (MODEL.md section
+// 4). The riser carries no aerodynamic load (Section 3.1), so it needs no air.
 void update_air(const PrpsModel& model, Workspace& ws) {
   ModelInputs& in = ws.inputs;
-  for (int k = 0; k < kNb; ++k) {
+  for (int k : {kPayload, kParachute}) {
     const double h = ws.kin[k].cg.r_N.x();
     if (k != kParachute || !model.canopy())
       in.density_kg_per_m3[k] = model.air(h).density_kg_per_m3;
