@@ -136,9 +136,15 @@ void merge_active(const BodyKinematics<NU>* parent, std::initializer_list<std::p
 }  // namespace detail
 
 /// Evaluates the kinematics of every body of `topo` at (q, u) with the current `geometry`.
-template <int NU, int NB>
-void evaluate_chain(const ChainTopology<NU, NB>& topo, const ChainGeometry<NB>& geometry,
-                    const Vec<NU>& q, const Vec<NU>& u, std::array<BodyKinematics<NU>, NB>& out) {
+///
+/// `before_cg(k, body, cg_offset_B)` is called for each body once its orientation, angular
+/// velocity and origin are known and before its CG is placed; it may change the CG offset (the
+/// parachute's CG depends on the air density where it lies, Eq. 17), which is written back to
+/// `geometry`.
+template <int NU, int NB, class BeforeCg>
+void evaluate_chain(const ChainTopology<NU, NB>& topo, ChainGeometry<NB>& geometry,
+                    const Vec<NU>& q, const Vec<NU>& u, std::array<BodyKinematics<NU>, NB>& out,
+                    BeforeCg&& before_cg) {
   std::array<Mat<3, NU>, NB> C_Omega_N;  // Omega expressed in N, reused by every point on a body
   std::array<Vec3, NB> w_N, alpha_r_N;
   for (int k = 0; k < NB; ++k) {
@@ -186,9 +192,18 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, const ChainGeometry<NB>& 
     w_N[k] = b.C_N_B * b.w_NB_B;
     alpha_r_N[k] = b.C_N_B * b.alpha_r_B;
     // The CG rides on the body (Eqs. 15c, 15e, 19, 20, 21, 22).
+    before_cg(k, static_cast<const BodyKinematics<NU>&>(b), geometry.cg_offset_B[k]);
     detail::carry_point(b, C_Omega_N[k], w_N[k], alpha_r_N[k], geometry.cg_offset_B[k],
                         topo.bodies[k].cg, q, u, b.cg);
   }
+}
+
+/// evaluate_chain with fixed CG offsets.
+template <int NU, int NB>
+void evaluate_chain(const ChainTopology<NU, NB>& topo, const ChainGeometry<NB>& geometry,
+                    const Vec<NU>& q, const Vec<NU>& u, std::array<BodyKinematics<NU>, NB>& out) {
+  ChainGeometry<NB> g = geometry;
+  evaluate_chain(topo, g, q, u, out, [](int, const BodyKinematics<NU>&, Vec3&) {});
 }
 
 }  // namespace prps::multibody

@@ -34,6 +34,7 @@ struct EulerJointState {
   Mat3 Gamma;            // only the first `count` columns are meaningful; the rest are zero
   Vec3 w_rel_C;          // Gamma * qdot: angular velocity of child w.r.t. parent, child frame
   Vec3 gamma_dot_qdot;   // Gammadot * qdot (Eqs. 14b, 14d)
+  std::array<double, 3> sin_angle{}, cos_angle{};  // of each angle, for reuse by callers
 };
 
 namespace detail {
@@ -60,7 +61,8 @@ inline void rotate_columns(Mat3& M, Axis axis, double s, double c, bool transpos
 inline EulerJointState evaluate_euler(const EulerSequence& seq, const double* angles,
                                       const double* rates) {
   EulerJointState out;
-  std::array<double, 3> s{}, c{};
+  std::array<double, 3>& s = out.sin_angle;
+  std::array<double, 3>& c = out.cos_angle;
   for (int j = 0; j < seq.count; ++j) {
     s[j] = std::sin(angles[j]);
     c[j] = std::cos(angles[j]);

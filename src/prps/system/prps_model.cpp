@@ -83,46 +83,32 @@ models::AtmosphereSample PrpsModel::air(double altitude_m) const {
 
 namespace {
 
-// Altitude of J2 and the vertical component of X_B3 from the joint rotations alone (Eqs. 4-6,
-// 15): the parachute CG is at altitude h_J2 + Lcm x3, and the density there sets the mass
-// properties that in turn place the CG.
-struct ParachuteVertical {
-  double h_J2_m = 0.0;
-  double x3 = 0.0;  // X_N component of X_B3
-  double altitude_m(double cg_distance_m) const { return h_J2_m + cg_distance_m * x3; }
-};
-
-ParachuteVertical parachute_vertical(const PrpsParams& p, const QVec& q) {
-  const Mat3 C_N_B1 = math::rot_y(q[kThetaPay]) * math::rot_z(q[kPsiPay]) * math::rot_x(q[kPhiPay]);
-  const Mat3 C_N_B2 = C_N_B1 * math::rot_y(q[kThetaRiser]) * math::rot_z(q[kPsiRiser]);
-  const Vec3 x_B3_B2 =
-      math::rot_y(q[kThetaPar]) * (math::rot_x(q[kPhiPar]) * math::rot_z(q[kPsiPar]).col(0));
-  return {q[kX0] + C_N_B1.row(0).dot(p.payload.r_J1_O1_B1_m) + q[kLRiser] * C_N_B2(0, 0),
-          C_N_B2.row(0).dot(x_B3_B2)};
+// Inflation factor (Eq. 33) at this time.
+void update_inflation(const PrpsModel& model, double t, Workspace& ws) {
+  if (!model.inflation()) return;
+  const models::InflationSample s = model.inflation()->evaluate(t);
+  ws.inputs.f_inf = s.factor;
+  ws.inputs.f_inf_rate_per_s = s.rate_per_s;
+  ws.inputs.stage = s.stage;
 }
 
-// Inflation factor (Eq. 33) and the parachute's mass properties at this time and state: the
-// canopy model at the density of the parachute CG (one fixed-point pass: Lcm from the density at
-// J2 + Lcm(rho(J2)) X_B3; the remaining error is dLcm/drho * drho/dh * dLcm, below 1e-6 m). The
-// density gradient of that sample serves the density rate at O3 (same order of approximation).
-void update_parachute_model(const PrpsModel& model, double t, const QVec& q, Workspace& ws) {
-  const PrpsParams& p = model.params();
+// The parachute's mass properties from the canopy model at the density of its CG, once the chain
+// has placed J2 and X_B3: the CG is at altitude h_J2 + Lcm x3 and Lcm depends on that density
+// (Eq. 17). One fixed-point pass: Lcm from the density at J2, then the density at J2 + Lcm X_B3;
+// the remaining error is dLcm/drho * drho/dh * dLcm, below 1e-6 m. The density gradient of that
+// sample serves the density rate at O3 (same order of approximation). Returns Lcm.
+double update_canopy(const PrpsModel& model, const multibody::BodyKinematics<kNu>& parachute,
+                     Workspace& ws) {
   ModelInputs& in = ws.inputs;
-  if (model.inflation()) {
-    const models::InflationSample s = model.inflation()->evaluate(t);
-    in.f_inf = s.factor;
-    in.f_inf_rate_per_s = s.rate_per_s;
-    in.stage = s.stage;
-  }
-  if (!model.canopy()) return;  // constant mass properties: the density is taken at O3 later
   const models::CanopyModel& canopy = *model.canopy();
-  const ParachuteVertical vertical = parachute_vertical(p, q);
-  const double rho_j2 = model.air(vertical.altitude_m(0.0)).density_kg_per_m3;
+  const double h_J2 = parachute.origin.r_N.x(), x3 = parachute.C_N_B(0, 0);
+  const double rho_j2 = model.air(h_J2).density_kg_per_m3;
   const double lcm_guess = canopy.evaluate(in.f_inf, rho_j2).cm_distance_m;
-  const models::AtmosphereSample at_cg = model.air(vertical.altitude_m(lcm_guess));
+  const models::AtmosphereSample at_cg = model.air(h_J2 + lcm_guess * x3);
   in.density_kg_per_m3[kParachute] = at_cg.density_kg_per_m3;
   in.density_gradient_parachute_kg_per_m4 = at_cg.density_gradient_kg_per_m4;
   in.canopy = canopy.evaluate(in.f_inf, in.density_kg_per_m3[kParachute]);
+  return in.canopy.cm_distance_m;
 }
 
 // Mass properties of every body at this state (Eqs. 34a, 36, 37-38).
@@ -179,7 +165,8 @@ void update_mass_rates(const PrpsModel& model, Workspace& ws) {
 // Point offsets that are not carried by the riser extension (Eqs. 15-17).
 void update_geometry(const PrpsModel& model, Workspace& ws) {
   const PrpsParams& p = model.params();
-  const double lcm = model.canopy() ? ws.inputs.canopy.cm_distance_m : p.parachute.cg_distance_m;
+  // With the canopy model, Lcm is set while the chain is evaluated (update_canopy).
+  const double lcm = model.canopy() ? 0.0 : p.parachute.cg_distance_m;
   ws.geometry.cg_offset_B = {Vec3::Zero(), Vec3::Zero(), Vec3(lcm, 0, 0)};
   ws.geometry.attachment_offset_B = {Vec3::Zero(), p.payload.r_J1_O1_B1_m, Vec3::Zero()};
 }
@@ -336,29 +323,35 @@ void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspa
 // Kinematic differential equations qdot = N(q) u (MODEL.md section 1). The payload's Euler rates
 // invert its joint partial matrix; the joint angles and positions are driven by their speeds.
 void kinematic_equations(double t, const QVec& q, const UVec& u, Workspace& ws) {
-  const double cos_psi = std::cos(q[kPsiPay]);
+  // Sines and cosines of the payload's Euler angles, from the chain (Y, Z, X order).
+  const multibody::EulerJointState& attitude = ws.kin[kPayload].joint;
+  const double cos_psi = attitude.cos_angle[1];
   if (std::abs(cos_psi) < PrpsModel::kEulerSingularityCos) {
     throw DynamicsError(fmt::format(
         "payload attitude singularity at t = {:.6f} s: psi_pay = {:.6f} deg is at +-90 deg, where "
         "the Y-Z-X Euler angles of the payload (Eq. 4) are undefined",
         t, q[kPsiPay] * kRadToDeg));
   }
-  const double s_phi = std::sin(q[kPhiPay]), c_phi = std::cos(q[kPhiPay]);
+  const double s_phi = attitude.sin_angle[2], c_phi = attitude.cos_angle[2];
   const double pitch_rate_body = u[kThetaPay + 1] * c_phi - u[kThetaPay + 2] * s_phi;
   ws.qdot = u;
   ws.qdot[kThetaPay] = pitch_rate_body / cos_psi;
   ws.qdot[kPsiPay] = u[kThetaPay + 1] * s_phi + u[kThetaPay + 2] * c_phi;
-  ws.qdot[kPhiPay] = u[kThetaPay] - std::tan(q[kPsiPay]) * pitch_rate_body;
+  ws.qdot[kPhiPay] = u[kThetaPay] - attitude.sin_angle[1] / cos_psi * pitch_rate_body;
 }
 
 }  // namespace
 
 void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
-  kinematic_equations(t, q, u, ws);
-  update_parachute_model(model, t, q, ws);
-  update_mass_properties(model, q, u, ws);
+  update_inflation(model, t, ws);
   update_geometry(model, ws);
-  multibody::evaluate_chain<kNu, kNb>(model.topology(), ws.geometry, q, u, ws.kin);
+  multibody::evaluate_chain<kNu, kNb>(
+      model.topology(), ws.geometry, q, u, ws.kin,
+      [&](int k, const multibody::BodyKinematics<kNu>& body, Vec3& cg_offset_B) {
+        if (k == kParachute && model.canopy()) cg_offset_B = Vec3(update_canopy(model, body, ws), 0, 0);
+      });
+  kinematic_equations(t, q, u, ws);
+  update_mass_properties(model, q, u, ws);
   compute_loads(model, q, u, ws);
 }
 
