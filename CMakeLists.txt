@@ -14,6 +14,7 @@ option(PRPS_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(PRPS_BUILD_PYTHON "Build the pybind11 Python module prps (python/)" ON)
 option(PRPS_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(PRPS_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+option(PRPS_WITH_MPI "Build `prps mc` with MPI, so campaigns shard across mpirun ranks" OFF)
 
 # Sanitized build (make test-asan): any sanitizer report aborts the test that caused it.
 if(PRPS_SANITIZE)
@@ -47,7 +48,8 @@ file(GLOB_RECURSE PRPS_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/system/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/newton_euler/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/sim/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/io/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/io/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/mc/*.cpp)
 add_library(prps_lib STATIC ${PRPS_LIB_SOURCES})
 target_include_directories(prps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(prps_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
@@ -57,8 +59,19 @@ target_compile_definitions(prps_lib PUBLIC PRPS_VERSION="${PROJECT_VERSION}")
 set_target_properties(prps_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB PRPS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/cli/*.cpp)
+# MPI for `prps mc` under mpirun (issue 5): only the command's process-group glue links it.
+if(PRPS_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  list(APPEND PRPS_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/cli/mpi/process_group_mpi.cpp)
+else()
+  list(APPEND PRPS_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/cli/mpi/process_group_serial.cpp)
+endif()
 add_executable(prps ${PRPS_CLI_SOURCES})
 target_link_libraries(prps PRIVATE prps_lib CLI11::CLI11 prps_warnings)
+if(PRPS_WITH_MPI)
+  target_link_libraries(prps PRIVATE MPI::MPI_CXX)
+  find_program(PRPS_MPIEXEC NAMES mpirun mpiexec HINTS ${MPI_CXX_COMPILER_DIRECTORY})
+endif()
 
 if(PRPS_BUILD_TESTS)
   enable_testing()

@@ -12,7 +12,8 @@ DEB_PACKAGES := build-essential cmake ninja-build ccache pkg-config \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libboost-dev python3 python3-numpy python3-matplotlib \
   pybind11-dev python3-dev python3-pytest \
-  clang libclang-rt-14-dev clang-tidy
+  clang libclang-rt-14-dev clang-tidy \
+  libopenmpi-dev openmpi-bin
 
 .PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy
 
@@ -27,9 +28,13 @@ deps:
 	  apt-get update -q && apt-get install -y -q --no-install-recommends $$missing; \
 	fi
 
+# With MPI when it is installed (issue 5: `prps mc` under mpirun, tested by mc_mpi_equivalence).
 configure: deps
-	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then \
-	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON); \
+	@mpi=$$(command -v mpicxx > /dev/null && echo ON || echo OFF); \
+	if [ ! -f $(BUILD_DIR)/build.ninja ] || \
+	   ! grep -q "^PRPS_WITH_MPI:BOOL=$$mpi" $(BUILD_DIR)/CMakeCache.txt; then \
+	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) \
+	    -DPRPS_WITH_MPI=$$mpi; \
 	fi
 
 build: configure
@@ -92,7 +97,7 @@ fuzz: deps
 	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF -DPRPS_BUILD_PYTHON=OFF; \
 	fi
 	$(SANITIZED_CCACHE) cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scenario
-	@mkdir -p $(FUZZ_CORPUS) && find scenarios fuzz/regressions -name '*.toml' -exec cp -n {} $(FUZZ_CORPUS)/ \;
+	@mkdir -p $(FUZZ_CORPUS) && find scenarios fuzz/regressions -maxdepth 1 -name '*.toml' -exec cp -n {} $(FUZZ_CORPUS)/ \;
 
 # A bounded one-minute run for CI: any crash, sanitizer report, uncaught exception or hang fails.
 FUZZ_SECONDS ?= 60

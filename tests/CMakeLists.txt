@@ -10,3 +10,12 @@ target_compile_definitions(prps_tests PRIVATE PRPS_SOURCE_DIR="${PROJECT_SOURCE_
                                               PRPS_CLI_PATH="$<TARGET_FILE:prps>")
 add_dependencies(prps_tests prps)
 gtest_discover_tests(prps_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+
+# Monte Carlo under MPI (issue 5): mpirun -n 2 against -j 1 and -j 2, byte for byte.
+if(PRPS_WITH_MPI)
+  add_test(NAME mc_mpi_equivalence
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mc/mpi_equivalence.sh $<TARGET_FILE:prps>
+                   ${PRPS_MPIEXEC} ${CMAKE_CURRENT_SOURCE_DIR}/mc/data/campaign.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/mc_mpi_equivalence
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

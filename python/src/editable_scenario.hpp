@@ -10,12 +10,12 @@
 #include <toml++/toml.h>
 
 #include "prps/io/scenario.hpp"
+#include "prps/io/toml_edit.hpp"
 
 namespace prps::python {
 
-/// One value for an edit, held as the single element of a TOML array so that values, arrays
-/// and tables can all be copied and re-applied alike.
-using ValueHolder = toml::array;
+/// One value for an edit (io/toml_edit.hpp: a one-element TOML array).
+using ValueHolder = io::ValueHolder;
 
 class EditableScenario {
  public:

@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -22,6 +23,7 @@
 #include "prps/io/eom_report.hpp"
 #include "prps/io/output_files.hpp"
 #include "prps/io/toml_reader.hpp"
+#include "prps/mc/runner.hpp"
 #include "prps/sim/simulation.hpp"
 #include "prps/system/prps_model.hpp"
 
@@ -160,6 +162,57 @@ void set_items(EditableScenario& sc, const py::dict& items) {
     values.emplace_back(path, to_toml_value(value, path));
   }
   sc.set(std::move(values));
+}
+
+/// A campaign's per-run table, the columns of `prps mc`'s runs.csv: numbers as float64 arrays
+/// (run and seed as integers), text as object arrays of str.
+py::dict monte_carlo(const std::filesystem::path& campaign_path, int threads) {
+  const mc::Campaign c = mc::load_campaign(campaign_path.string());
+  std::vector<mc::RunRecord> records;
+  {
+    py::gil_scoped_release release;
+    std::vector<long> all(static_cast<std::size_t>(c.runs));
+    for (long i = 0; i < c.runs; ++i) all[static_cast<std::size_t>(i)] = i;
+    mc::ExecuteOptions o;
+    o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    records = mc::run_many(c, all, o);
+  }
+  const std::size_t n = records.size();
+  auto numbers = [&](auto value) {
+    py::array_t<double> a(static_cast<py::ssize_t>(n));
+    auto v = a.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < n; ++i) v(static_cast<py::ssize_t>(i)) = value(records[i]);
+    return a;
+  };
+  auto texts = [&](auto value) {
+    py::list l;
+    for (const mc::RunRecord& r : records) l.append(value(r));
+    return py::module_::import("numpy").attr("array")(l, py::arg("dtype") = "object");
+  };
+  py::dict out;
+  py::array_t<std::int64_t> run(static_cast<py::ssize_t>(n));
+  py::array_t<std::uint64_t> seed(static_cast<py::ssize_t>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    run.mutable_at(static_cast<py::ssize_t>(i)) = records[i].sample.index;
+    seed.mutable_at(static_cast<py::ssize_t>(i)) = records[i].sample.seed;
+  }
+  out["run"] = run;
+  out["seed"] = seed;
+  for (std::size_t k = 0; k < c.dispersions.size(); ++k) {
+    out[py::str(c.dispersions[k].path)] =
+        numbers([k](const mc::RunRecord& r) { return r.sample.values[k]; });
+  }
+  if (!c.wind_profiles.empty()) {
+    out["wind_profile"] = texts([&c](const mc::RunRecord& r) {
+      return c.wind_profiles[static_cast<std::size_t>(r.sample.wind_profile)].name;
+    });
+  }
+  out["status"] = texts([](const mc::RunRecord& r) { return r.status; });
+  for (std::size_t k = 0; k < mc::kNumOutcomes; ++k) {
+    out[mc::kOutcomeNames[k]] = numbers([k](const mc::RunRecord& r) { return r.outcomes[k]; });
+  }
+  out["message"] = texts([](const mc::RunRecord& r) { return r.message; });
+  return out;
 }
 
 }  // namespace
@@ -323,6 +376,9 @@ each in SI units (rad, rad/s, m, m/s) in the order of prps.Q_NAMES and prps.U_NA
 q, u, qdot, udot are arrays in that order, mass_matrix is 12 x 12 (u order), params and loads are
 dicts with arrays for vectors and matrices. Raises prps.DynamicsError at the attitude
 singularity.)doc");
+
+  m.def("_monte_carlo_table", &monte_carlo, py::arg("campaign_path"), py::arg("threads") = 0,
+        "The per-run table of a campaign as a dict of NumPy arrays (prps.monte_carlo).");
 
   m.def("_simulate_cpp_only_seconds", &simulate_cpp_only_seconds, py::arg("scenario"),
         py::arg("repeats"),

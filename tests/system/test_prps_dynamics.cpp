@@ -225,3 +225,24 @@ TEST(PrpsDynamics, PayloadEulerSingularityStopsWithAClearMessage) {
 
 }  // namespace
 }  // namespace prps::system
+
+namespace prps::system {
+namespace {
+
+// A payload yawing into psi_pay = 90 deg stops at the singularity band with the history so far,
+// however large the adaptive steps (the band is a located event, not a pointwise check).
+TEST(PrpsDynamics, RunIntoTheEulerSingularityStopsWithItsStatus) {
+  io::Scenario sc = vacuum_check();
+  sc.q0[kPsiPay] = 80.0 * kDegToRad;
+  sc.q0[kPhiPay] = 0.0;
+  sc.u0[kThetaPay + 2] = 100.0 * kDegToRad;  // r: yaw rate about Z_B1
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_EQ(r.status, sim::RunStatus::kSingularity) << r.message;
+  EXPECT_NE(r.message.find("singularity"), std::string::npos);
+  EXPECT_NEAR(std::abs(std::cos(r.q_final[kPsiPay])), 1e-3, 1e-9);
+  EXPECT_GT(r.history.rows(), 10u);
+}
+
+}  // namespace
+}  // namespace prps::system

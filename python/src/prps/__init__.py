@@ -6,8 +6,10 @@
     r = prps.simulate(sc)                        # the GIL is released while it runs
     r.time, r["riser_tension_N"], r.summary      # NumPy views in the CSV's units, summary.json
     prps.eom(sc, q, u, t=0.0)                    # what `prps eom` prints, with NumPy arrays
+    prps.monte_carlo("scenarios/campaigns/end_to_end_dispersion.toml", threads=2)
 
-Everything is implemented in C++ (prps._core); this file only re-exports it.
+Everything is implemented in C++ (prps._core); this file only re-exports it (and picks the
+table type of monte_carlo).
 """
 
 from ._core import (  # noqa: F401
@@ -23,8 +25,20 @@ from ._core import (  # noqa: F401
     simulate,
 )
 
-# Monte Carlo campaigns (a later issue) join here: prps.monte_carlo(campaign, threads=...)
-# returning the per-run table as a dict of arrays, or a pandas DataFrame when pandas is present.
+from ._core import _monte_carlo_table
+
+
+def monte_carlo(campaign_path, threads=0):
+    """Runs a Monte Carlo campaign (docs/monte_carlo.md) as `prps mc` does, on `threads` threads
+    (0: all cores), with the GIL released, and returns the per-run table with the columns and
+    values of runs.csv: a pandas DataFrame when pandas imports, else a dict of NumPy arrays."""
+    table = _monte_carlo_table(str(campaign_path), threads)
+    try:
+        import pandas
+    except ImportError:
+        return table
+    return pandas.DataFrame(table)
+
 
 __all__ = [
     "DynamicsError",
@@ -34,5 +48,6 @@ __all__ = [
     "ScenarioError",
     "U_NAMES",
     "eom",
+    "monte_carlo",
     "simulate",
 ]

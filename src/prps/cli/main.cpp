@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "mc_command.hpp"
+#include "mpi/process_group.hpp"
 #include "prps/io/compare_outputs.hpp"
 #include "prps/io/eom_report.hpp"
 #include "prps/io/output_files.hpp"
@@ -150,8 +152,35 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "Validate a scenario file and exit");
   check->add_option("scenario", scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
 
+  prps::cli::McArgs mc_args;
+  CLI::App* mc = app.add_subcommand(
+      "mc", "Monte Carlo campaign: dispersed runs of a scenario on every core (docs/monte_carlo.md); "
+            "write runs.csv, statistics.json and plots");
+  mc->add_option("campaign", mc_args.campaign, "Campaign file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  mc->add_option("-o,--output", mc_args.out_dir, "Output folder (created if missing)")
+      ->capture_default_str();
+  mc->add_option("-j,--jobs", mc_args.threads, "Threads (0: all cores)")->capture_default_str();
+  mc->add_option("--only", mc_args.only,
+                 "Replay run K alone: its row in DIR/run_K.csv, its history in DIR/run_K/");
+  mc->add_option("--max-runs", mc_args.max_runs,
+                 "Stop after this many new runs, keeping them in runs.partial.csv (as Ctrl-C)");
+  mc->add_flag("--resume", mc_args.resume, "Continue from DIR/runs.partial.csv");
+  bool mc_no_plot = false;
+  mc->add_flag("--no-plot", mc_no_plot, "Skip the PNGs (tools/plot_mc.py, /usr/bin/python3)");
+
+  // MPI (when built with it) takes its arguments out before the command line is parsed.
+  const prps::cli::ProcessGroup group = prps::cli::process_group(argc, argv);
+  struct EndGroup {
+    ~EndGroup() { prps::cli::end_process_group(); }
+  } end_group;
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*mc) {
+      mc_args.plot = !mc_no_plot;
+      return prps::cli::mc_command(mc_args, group, argv[0]);
+    }
     if (*run) return run_command(scenario, out_dir, !no_wall_time);
     if (*eom) return eom_command(scenario, state_file, t);
     if (*compare) return compare_command(scenario, out_dir, !no_plot, argv[0]);

@@ -26,7 +26,8 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
+    throw std::runtime_error(
+        fmt::format("cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
   }
 }
 
@@ -142,16 +143,17 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
       {"max_payload_swing_deg", m.max_payload_swing_rad * kRadToDeg},
       {"max_parachute_swing_deg", m.max_parachute_swing_rad * kRadToDeg},
       {"max_abs_Lcm_rate_m_per_s", m.max_cg_distance_rate_m_per_s},
-      {"alpha_limited_rows", {{"payload", m.alpha_limited_rows[0]},
-                              {"parachute", m.alpha_limited_rows[1]},
-                              {"of_rows", m.rows}}},
-      {"touchdown", landed ? nlohmann::json{{"velocity_N_m_per_s", {m.final_velocity_N.x(),
-                                                                     m.final_velocity_N.y(),
-                                                                     m.final_velocity_N.z()}},
-                                             {"vertical_speed_m_per_s", -m.final_velocity_N.x()},
-                                             {"speed_m_per_s", m.final_velocity_N.norm()},
-                                             {"east_m", m.final_east_m},
-                                             {"north_m", m.final_north_m}}
+      {"alpha_limited_rows",
+       {{"payload", m.alpha_limited_rows[0]},
+        {"parachute", m.alpha_limited_rows[1]},
+        {"of_rows", m.rows}}},
+      {"touchdown", landed ? nlohmann::json{{"velocity_N_m_per_s",
+                                             {m.final_velocity_N.x(), m.final_velocity_N.y(),
+                                              m.final_velocity_N.z()}},
+                                            {"vertical_speed_m_per_s", -m.final_velocity_N.x()},
+                                            {"speed_m_per_s", m.final_velocity_N.norm()},
+                                            {"east_m", m.final_east_m},
+                                            {"north_m", m.final_north_m}}
                            : nlohmann::json(nullptr)},
       {"note", "peaks over the output rows (output_interval_s)"}};
   return s;

@@ -1,6 +1,9 @@
 #include "prps/io/scenario.hpp"
 
+#include <array>
 #include <cmath>
+#include <string_view>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -77,10 +80,21 @@ models::AeroParams read_aero(TableReader t, const models::AeroCoefficients& tabl
       t.fail("source", "custom coefficients need a 'source' naming where they come from");
     }
   }
+  // Scale factors on the fits (1 = as given), so a Monte Carlo campaign can disperse each
+  // coefficient as one scalar: every polynomial coefficient is multiplied, which scales C(alpha).
+  const std::array<std::pair<std::string_view, models::AeroPolynomial*>, 3> scaled{
+      {{"axial_scale", &a.coefficients.axial},
+       {"normal_scale", &a.coefficients.normal},
+       {"pitch_moment_scale", &a.coefficients.pitch_moment}}};
+  for (const auto& [key, poly] : scaled) {
+    const double scale = t.number_or(key, 1.0, "", Range::non_negative());
+    for (double& c : poly->p) c *= scale;
+  }
   a.ref_area_m2 = t.number("reference_area_m2", "m^2", Range::positive());
   a.ref_length_m = t.number("reference_length_m", "m", Range::positive());
+  // alpha_T never exceeds 180 deg, so a limit there would never hold the fits (MODEL.md 4).
   a.alpha_limit_rad =
-      kDegToRad * t.number_or("alpha_limit_deg", 35.0, "deg", {0.0, 180.0, false, true});
+      kDegToRad * t.number_or("alpha_limit_deg", 35.0, "deg", {0.0, 180.0, false, false});
   t.finish();
   return a;
 }

@@ -64,8 +64,9 @@ void validate(const AeroParams& params) {
   if (!(std::isfinite(params.ref_length_m) && params.ref_length_m > 0.0)) {
     throw std::invalid_argument("aerodynamics: ref_length_m must be finite and > 0");
   }
-  if (!(params.alpha_limit_rad > 0.0 && params.alpha_limit_rad <= kPi)) {
-    throw std::invalid_argument("aerodynamics: alpha_limit_rad must be in (0, pi]");
+  // alpha_T is in [0, pi]: a limit at pi would never hold the fits.
+  if (!(params.alpha_limit_rad > 0.0 && params.alpha_limit_rad < kPi)) {
+    throw std::invalid_argument("aerodynamics: alpha_limit_rad must be in (0, pi)");
   }
   require_finite(params.coefficients.axial, "axial");
   require_finite(params.coefficients.normal, "normal");

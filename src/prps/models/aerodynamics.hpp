@@ -53,7 +53,7 @@ AeroParams srb_aero_params();
 AeroParams parachute_aero_params(double nominal_radius_m = 18.5);
 
 /// Throws std::invalid_argument if the reference values or the α limit are not positive and
-/// finite, the limit exceeds π, or a coefficient is not finite.
+/// finite, the limit is not in (0, π), or a coefficient is not finite.
 void validate(const AeroParams& params);
 
 /// Inputs of one load evaluation.

@@ -1,6 +1,8 @@
 #include "prps/sim/simulation.hpp"
 
 #include <chrono>
+#include <stdexcept>
+#include <string_view>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -8,6 +10,14 @@
 #include "prps/newton_euler/newton_euler.hpp"
 
 namespace prps::sim {
+
+namespace {
+
+// Terminal event at the payload attitude singularity band (see simulate).
+constexpr std::string_view kSingularityEvent = "payload_attitude_singularity";
+constexpr double kSingularityCos = 1e-3;  // |cos psi_pay| below this: within 0.057 deg of 90 deg
+
+}  // namespace
 
 using system::kNb;
 using system::kNq;
@@ -131,7 +141,7 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
   result.history = TimeHistory(history_columns());
   const std::size_t expected_rows =
       static_cast<std::size_t>(std::min(run.end_time_s / run.output_interval_s, 1e6)) + 2;
-  result.history.reserve_rows(expected_rows);
+  if (run.record_history) result.history.reserve_rows(expected_rows);
 
   Eom stages;   // integrator stages
   Eom outputs;  // output rows: evaluated separately so stage values never leak in
@@ -139,11 +149,18 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     stages.rhs(model, t, y, dydt);
   };
   std::vector<double> row(result.history.columns().size());
+  // The last output row's state, for a run that ends in an exception (with or without history).
+  double last_output_t = 0.0;
+  YVec last_output_y = YVec::Zero();
   auto observer = [&](double t, const YVec& y) {
     const system::Workspace& ws_output = outputs.output(model, t, y);
-    fill_row(model, t, y, ws_output, outputs.kinetic_J(model, y), row);
-    result.history.append(row.data());
+    if (run.record_history) {
+      fill_row(model, t, y, ws_output, outputs.kinetic_J(model, y), row);
+      result.history.append(row.data());
+    }
     accumulate_metrics(model, t, y, ws_output, result.metrics);
+    last_output_t = t;
+    last_output_y = y;
     return true;
   };
   YVec y0;
@@ -152,7 +169,20 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
   if (run.stop_at_ground) {
     events.push_back({"ground", [](double, const YVec& y) { return y[system::kX0]; }, -1, true});
   }
+  // The payload's Y-Z-X Euler angles are singular at psi_pay = +-90 deg (Eq. 4): an adaptive step
+  // can jump over any pointwise check, but not over a located sign change of |cos psi| - eps.
+  events.push_back({std::string(kSingularityEvent),
+                    [](double, const YVec& y) {
+                      return std::abs(std::cos(y[system::kPsiPay])) - kSingularityCos;
+                    },
+                    -1, true});
 
+  auto keep_last_output = [&] {
+    if (result.metrics.rows == 0) return;
+    result.t_final_s = last_output_t;
+    result.q_final = last_output_y.head<kNq>();
+    result.u_final = last_output_y.tail<kNu>();
+  };
   try {
     const IntegrationResult<kNy> r =
         integrate(rhs, 0.0, y0, run.end_time_s, integrator, events, run.output_interval_s, observer);
@@ -170,7 +200,13 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
         result.status = RunStatus::kCompleted;
         break;
       case StopReason::kTerminalEvent:
-        if (!r.events.empty() && r.events.back().name == "separation") {
+        if (!r.events.empty() && r.events.back().name == kSingularityEvent) {
+          result.status = RunStatus::kSingularity;
+          result.message = fmt::format(
+              "payload attitude singularity at t = {:.6f} s: psi_pay = {:.3f} deg reached the "
+              "band |cos psi_pay| < {} around +-90 deg where the Y-Z-X Euler angles (Eq. 4) fail",
+              r.t, r.y[system::kPsiPay] * kRadToDeg, kSingularityCos);
+        } else if (!r.events.empty() && r.events.back().name == "separation") {
           result.status = RunStatus::kCompleted;
           result.message = fmt::format("separation at t = {:.6f} s", r.t);
         } else {
@@ -191,12 +227,14 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     // Keep what was computed: the history holds every output time reached before the failure.
     result.status = RunStatus::kSingularity;
     result.message = e.what();
-    const std::size_t n = result.history.rows();
-    if (n > 0) {
-      result.t_final_s = result.history.at(n - 1, 0);
-      for (int k = 0; k < kNq; ++k) result.q_final[k] = result.history.at(n - 1, 1 + k);
-      for (int k = 0; k < kNu; ++k) result.u_final[k] = result.history.at(n - 1, 1 + kNq + k);
-    }
+    keep_last_output();
+  } catch (const std::domain_error& e) {
+    // A force or mass model met a state outside its domain (e.g. a canopy wider than its lines
+    // are long): the run has left what the model can represent.
+    result.status = RunStatus::kDiverged;
+    result.message =
+        fmt::format("a model left its domain after t = {:.6f} s: {}", last_output_t, e.what());
+    keep_last_output();
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -25,6 +25,9 @@ struct RunSettings {
   Formulation formulation = Formulation::kKane;
   /// Terminal event "separation" at this time (end-to-end case: payload release), if set.
   std::optional<double> separation_time_s = std::nullopt;
+  /// Store the output rows in RunResult::history; off, the rows still feed the metrics (Monte
+  /// Carlo campaigns keep only the summary and skip the cost of the columns).
+  bool record_history = true;
 };
 
 /// How a run ended. `completed` and `ground` are successes.

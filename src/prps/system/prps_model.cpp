@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 #include <Eigen/LU>
@@ -377,6 +378,12 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
 }
 
 void derivatives(const PrpsModel& model, double t, const YVec& y, YVec& dydt, Workspace& ws) {
+  // A stage state that has already blown up has no equations of motion (the models reject NaN
+  // altitudes); answer NaN so the integrator stops with its non-finite diagnosis ("diverged").
+  if (!y.allFinite()) {
+    dydt.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
   evaluate(model, t, y.head<kNq>(), y.tail<kNu>(), ws);
   dydt.head<kNq>() = ws.qdot;
   dydt.tail<kNu>() = ws.udot;

@@ -1,0 +1,44 @@
+"""prps.monte_carlo: the per-run table of a campaign equals `prps mc`'s runs.csv, whatever the
+thread count."""
+
+import csv
+import math
+
+import numpy as np
+
+import prps
+from conftest import run_cli
+
+CAMPAIGN = "tests/mc/data/campaign.toml"
+
+
+def as_columns(table):
+    # A DataFrame when pandas is installed, else a dict of arrays: compare them alike.
+    return {name: np.asarray(table[name]) for name in table.keys()}
+
+
+def test_table_equals_the_cli_runs_csv(tmp_path):
+    table = as_columns(prps.monte_carlo(CAMPAIGN, threads=2))
+    proc = run_cli("mc", CAMPAIGN, "-o", tmp_path, "-j", "1", "--no-plot")
+    assert proc.returncode == 0, proc.stderr
+    with open(tmp_path / "runs.csv", newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    assert list(table) == list(rows[0])
+    assert len(table["run"]) == len(rows) == 24
+    for name, column in table.items():
+        for value, row in zip(column, rows):
+            if isinstance(value, str):
+                assert value == row[name], name
+            elif math.isnan(float(value)):
+                assert row[name] == "nan", name
+            else:
+                # runs.csv prints 17 significant digits: the parse is the same double.
+                assert float(value) == float(row[name]), name
+    assert set(table["status"]) == {"completed"}
+
+
+def test_threads_do_not_change_the_table():
+    one = as_columns(prps.monte_carlo(CAMPAIGN, threads=1))
+    two = as_columns(prps.monte_carlo(CAMPAIGN, threads=2))
+    for name in one:
+        assert np.array_equal(one[name], two[name]), name

@@ -1,0 +1,119 @@
+#include "mc_command.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "prps/io/output_files.hpp"
+#include "prps/mc/campaign_run.hpp"
+#include "prps/mc/progress.hpp"
+
+namespace prps::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Set by SIGINT; the only global, because a signal handler can reach nothing else.
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_sigint(int) {
+  g_interrupted.store(true);
+}
+
+// tools/plot_mc.py next to the working folder or the installed tree (bin/../tools).
+fs::path plot_script(const char* argv0) {
+  const fs::path name = fs::path("tools") / "plot_mc.py";
+  if (fs::exists(name)) return name;
+  std::error_code ec;
+  const auto exe = fs::weakly_canonical(argv0, ec);
+  if (!ec && fs::exists(exe.parent_path().parent_path() / name)) {
+    return exe.parent_path().parent_path() / name;
+  }
+  return {};
+}
+
+int replay_one(const mc::Campaign& c, long index, const std::string& out_dir) {
+  if (index < 0 || index >= c.runs) {
+    std::cerr << fmt::format("error: --only {}: the campaign has runs 0 to {}\n", index,
+                             c.runs - 1);
+    return 2;
+  }
+  sim::RunResult result;
+  io::Scenario sc;
+  const mc::RunRecord rec = mc::run_one(c, index, &result, &sc);
+  const std::string table = mc::csv_header(c) + mc::csv_row(c, rec);
+  const fs::path dir(out_dir);
+  fs::create_directories(dir / fmt::format("run_{}", index));
+  const std::string csv = (dir / fmt::format("run_{}.csv", index)).string();
+  io::write_file_atomically(csv, table);
+  std::cout << table;
+  if (mc::is_success(rec.status) || result.metrics.rows > 0) {
+    const fs::path run_dir = dir / fmt::format("run_{}", index);
+    io::write_file_atomically((run_dir / "history.csv").string(), io::history_csv(result.history));
+    io::write_file_atomically((run_dir / "summary.json").string(),
+                              io::run_summary(sc, result, false).dump(2) + "\n");
+    std::cout << fmt::format("wrote {} and {}/{{history.csv,summary.json}}\n", csv,
+                             run_dir.string());
+  } else {
+    std::cout << fmt::format("wrote {}\n", csv);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int mc_command(const McArgs& args, const ProcessGroup& group, const char* argv0) {
+  const mc::Campaign c = mc::load_campaign(args.campaign);
+  if (args.only) return group.rank == 0 ? replay_one(c, *args.only, args.out_dir) : 0;
+
+  mc::CampaignRunOptions o;
+  o.out_dir = args.out_dir;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.threads = args.threads > 0 ? args.threads : std::max(1, cores / group.size);
+  o.resume = args.resume;
+  o.max_runs = args.max_runs;
+  o.stop = &g_interrupted;
+  o.rank = group.rank;
+  o.ranks = group.size;
+  o.gather = group.gather;
+  mc::ProgressLine progress(stderr);
+  // Rank 0 draws for its own share; the others stay quiet so the line is not garbled.
+  if (group.rank == 0)
+    o.progress = [&progress](long done, long total) { progress.update(done, total); };
+  std::signal(SIGINT, on_sigint);
+  const mc::CampaignRunReport r = mc::run_campaign(c, o);
+  std::signal(SIGINT, SIG_DFL);
+  progress.finish();
+  if (group.rank != 0) return 0;
+
+  std::string counts;
+  for (const auto& [status, n] : r.status_counts) counts += fmt::format(" {} {},", status, n);
+  if (!counts.empty()) counts.pop_back();
+  std::cout << fmt::format("{}: {}/{} runs ({} new, {} thread(s) x {} process(es)):{}\n", c.name,
+                           r.finished, r.total, r.new_runs, o.threads, group.size, counts);
+  for (const std::string& f : r.written) std::cout << "wrote " << f << "\n";
+  if (!r.complete) {
+    std::cout << fmt::format("stopped early; continue with: prps mc {} -o {} --resume\n",
+                             args.campaign, args.out_dir);
+    return g_interrupted.load() ? 130 : 0;
+  }
+  if (args.plot) {
+    // The plots are a convenience: a missing script or matplotlib is reported, not an error.
+    const fs::path script = plot_script(argv0);
+    const std::string cmd =
+        fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), args.out_dir);
+    if (script.empty() || std::system(cmd.c_str()) != 0) {
+      std::cerr << "note: no plots (needs tools/plot_mc.py and /usr/bin/python3 with matplotlib)\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace prps::cli

@@ -1,0 +1,78 @@
+#pragma once
+// A Monte Carlo campaign (docs/monte_carlo.md): a scenario file, a run count, a master seed and
+// the dispersions of scalar scenario keys, read from TOML and validated before any run starts by
+// applying each nominal value through the same edit + scenario validation path the runs use.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "prps/io/scenario.hpp"
+#include "prps/mc/random.hpp"
+
+namespace prps::mc {
+
+enum class Law { kNormal, kUniform, kLognormal, kTruncatedNormal };
+/// How a sample becomes the key's value: the sample itself, nominal * sample, nominal + sample.
+enum class Mode { kAbsolute, kScale, kOffset };
+
+/// Campaign-level keys that are not scenario keys: they transform the run's wind profile.
+inline constexpr const char* kWindSpeedScalePath = "wind.speed_scale";
+inline constexpr const char* kWindDirectionPath = "wind.direction_offset_deg";
+
+struct Dispersion {
+  std::string path;  // dotted scenario key path, or one of the wind.* keys above
+  Law law = Law::kNormal;
+  Mode mode = Mode::kAbsolute;
+  double mean = 0.0, sigma = 0.0;  // normal, truncated_normal; lognormal: mu, sigma of the log
+  double min = 0.0, max = 0.0;     // uniform, truncated_normal
+  double nominal = 0.0;            // the scenario's value (or the campaign's `nominal`)
+  bool integer = false;            // the scenario key is an integer: samples are rounded
+  int line = 0;                    // line of the dispersion in the campaign file
+
+  /// The key's value for one uniform draw u in (0, 1).
+  double value(double u) const;
+};
+
+/// One wind profile of the per-run set (the keys of [environment.wind]).
+struct WindProfile {
+  std::string name;
+  std::vector<double> altitude_m, east_m_per_s, north_m_per_s;
+};
+
+struct Campaign {
+  std::string file;  // campaign file, as given (names it in messages)
+  std::string name;
+  std::string scenario_file;  // resolved against the campaign file's folder
+  toml::table scenario_doc;   // the parsed nominal scenario
+  long runs = 0;
+  std::uint64_t master_seed = 0;
+  std::vector<Dispersion> dispersions;
+  std::vector<WindProfile> wind_profiles;  // empty: the scenario's own wind in every run
+  std::optional<double> origin_latitude_deg, origin_longitude_deg;  // of the launch point
+};
+
+/// Reads and validates a campaign file; throws io::ScenarioError with a located message.
+Campaign load_campaign(const std::string& file);
+/// Same from text; `name` stands for the file, relative paths resolve against `base_dir`.
+Campaign campaign_from_toml(std::string_view text, const std::string& name,
+                            const std::string& base_dir);
+
+/// What one run draws: one uniform per dispersion, in campaign order, then one for the wind
+/// profile, so adding a profile set never shifts the dispersions' samples.
+struct RunSample {
+  long index = 0;
+  std::uint64_t seed = 0;
+  std::vector<double> values;  // one per dispersion, in the key's units
+  int wind_profile = -1;       // index into wind_profiles, -1 without a set
+};
+
+RunSample sample_run(const Campaign& campaign, long index);
+
+/// The run's scenario: the nominal document with the sampled values applied, validated. Throws
+/// io::ScenarioError when a sample is out of the key's range.
+io::Scenario scenario_for_run(const Campaign& campaign, const RunSample& sample);
+
+}  // namespace prps::mc

@@ -1,0 +1,126 @@
+#include "prps/mc/campaign_run.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "prps/io/output_files.hpp"
+
+namespace prps::mc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Records of a table csv_header/csv_row wrote; the header must be this campaign's.
+std::vector<RunRecord> read_table(const Campaign& c, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::string line;
+  std::getline(in, line);
+  if (line + "\n" != csv_header(c)) {
+    throw std::runtime_error(fmt::format(
+        "{}: its columns are not those of campaign '{}' (edited campaign? use another -o)", path,
+        c.file));
+  }
+  std::vector<RunRecord> out;
+  for (long n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    out.push_back(parse_csv_row(c, line, fmt::format("{}:{}", path, n)));
+  }
+  return out;
+}
+
+std::vector<RunRecord> parse_rows(const Campaign& c, const std::string& rows) {
+  std::vector<RunRecord> out;
+  std::istringstream in(rows);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) out.push_back(parse_csv_row(c, line, "merged rows"));
+  }
+  return out;
+}
+
+std::string table_text(const Campaign& c, const std::vector<RunRecord>& records) {
+  std::string text = csv_header(c);
+  for (const RunRecord& r : records) text += csv_row(c, r);
+  return text;
+}
+
+}  // namespace
+
+CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
+  const fs::path dir(o.out_dir);
+  const std::string partial = (dir / kPartialFile).string();
+  const std::string runs = (dir / kRunsFile).string();
+
+  // What is already done: the partial table when resuming (a finished table means all of it).
+  std::vector<RunRecord> records;
+  if (o.resume) {
+    records = read_table(c, fs::exists(partial) ? partial : runs);
+  }
+  std::set<long> done;
+  for (const RunRecord& r : records) done.insert(r.sample.index);
+  std::vector<long> pending;
+  for (long i = 0; i < c.runs; ++i) {
+    if (!done.contains(i)) pending.push_back(i);
+  }
+  if (o.max_runs && *o.max_runs < static_cast<long>(pending.size())) {
+    pending.resize(static_cast<std::size_t>(*o.max_runs));
+  }
+  const bool budget_cut = static_cast<long>(done.size() + pending.size()) < c.runs;
+
+  // This rank's share, run on its threads; then every rank's rows meet on rank 0.
+  std::vector<long> mine;
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    if (static_cast<int>(k % static_cast<std::size_t>(o.ranks)) == o.rank)
+      mine.push_back(pending[k]);
+  }
+  ExecuteOptions ex;
+  ex.threads = o.threads;
+  ex.stop = o.stop;
+  ex.progress = o.progress;
+  std::vector<RunRecord> fresh = run_many(c, mine, ex);
+  if (o.ranks > 1) {
+    std::string rows;
+    for (const RunRecord& r : fresh) rows += csv_row(c, r);
+    const std::string all = o.gather(rows);
+    if (o.rank != 0) return {};
+    fresh = parse_rows(c, all);
+  }
+
+  CampaignRunReport report;
+  report.total = c.runs;
+  report.new_runs = static_cast<long>(fresh.size());
+  for (RunRecord& r : fresh) records.push_back(std::move(r));
+  std::sort(records.begin(), records.end(),
+            [](const RunRecord& a, const RunRecord& b) { return a.sample.index < b.sample.index; });
+  report.finished = static_cast<long>(records.size());
+  report.complete = !budget_cut && report.finished == c.runs;
+  for (const RunRecord& r : records) ++report.status_counts[r.status];
+
+  fs::create_directories(dir);
+  if (!report.complete) {
+    io::write_file_atomically(partial, table_text(c, records));
+    report.written.push_back(partial);
+    return report;
+  }
+  io::write_file_atomically(runs, table_text(c, records));
+  const std::string stats = (dir / kStatisticsFile).string();
+  io::write_file_atomically(stats, campaign_statistics(c, records).dump(2) + "\n");
+  report.written = {runs, stats};
+  if (c.origin_latitude_deg) {
+    const std::string kml = (dir / kKmlFile).string();
+    io::write_file_atomically(kml, footprint_kml(c, records));
+    report.written.push_back(kml);
+  }
+  std::error_code ec;
+  fs::remove(partial, ec);  // the finished table supersedes it
+  return report;
+}
+
+}  // namespace prps::mc

@@ -1,0 +1,337 @@
+#include "prps/mc/runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "prps/io/toml_reader.hpp"
+
+namespace prps::mc {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The outcomes of a finished simulation, in kOutcomeNames order.
+std::array<double, kNumOutcomes> outcomes_of(const sim::RunResult& r) {
+  const sim::RunMetrics& m = r.metrics;
+  if (m.rows == 0) {
+    std::array<double, kNumOutcomes> none;
+    none.fill(kNaN);
+    return none;
+  }
+  return {m.final_velocity_N.norm(),
+          -m.final_velocity_N.x(),
+          m.final_east_m,
+          m.final_north_m,
+          m.peak_riser_tension_N,
+          m.peak_parachute_aero_force_N,
+          m.peak_payload_acceleration_g,
+          m.peak_payload_load_factor_g,
+          kRadToDeg * m.max_payload_swing_rad,
+          kRadToDeg * m.max_parachute_swing_rad,
+          r.t_final_s,
+          static_cast<double>(r.steps),
+          static_cast<double>(r.rhs_evaluations),
+          static_cast<double>(m.alpha_limited_rows[0]),
+          static_cast<double>(m.alpha_limited_rows[1])};
+}
+
+// CSV field quoting for free text: always quoted, quotes doubled, line breaks flattened.
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"') {
+      out += "\"\"";
+    } else if (ch == '\n' || ch == '\r') {
+      out += ' ';
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool in_quotes = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (in_quotes) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        in_quotes = false;
+      } else {
+        fields.back() += ch;
+      }
+    } else if (ch == '"') {
+      in_quotes = true;
+    } else if (ch == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += ch;
+    }
+  }
+  return fields;
+}
+
+double parse_number(const std::string& s, const std::string& where) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size()) {
+    throw std::runtime_error(fmt::format("{}: expected a number, got '{}'", where, s));
+  }
+  return v;
+}
+
+// Percentile p in [0, 100] of sorted values, linear between order statistics.
+double percentile(const std::vector<double>& sorted, double p) {
+  const double pos = p / 100.0 * static_cast<double>(sorted.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  return sorted[lo] + (pos - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+}  // namespace
+
+bool is_success(const std::string& status) {
+  return status == "completed" || status == "ground";
+}
+
+RunRecord run_one(const Campaign& campaign, long index, sim::RunResult* result,
+                  io::Scenario* scenario) {
+  RunRecord rec;
+  rec.sample = sample_run(campaign, index);
+  rec.outcomes.fill(kNaN);
+  try {
+    io::Scenario sc = scenario_for_run(campaign, rec.sample);
+    sc.run.record_history = result != nullptr;
+    const system::PrpsModel model(sc.params);
+    sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    rec.status = sim::to_string(r.status);
+    rec.message = r.message;
+    rec.outcomes = outcomes_of(r);
+    if (result) *result = std::move(r);
+    if (scenario) *scenario = std::move(sc);
+  } catch (const io::ScenarioError& e) {
+    rec.status = kStatusInvalidInput;
+    rec.message = e.what();
+  } catch (const std::exception& e) {
+    rec.status = kStatusError;
+    rec.message = e.what();
+  }
+  return rec;
+}
+
+std::vector<RunRecord> run_many(const Campaign& campaign, const std::vector<long>& indices,
+                                const ExecuteOptions& options) {
+  const long total = static_cast<long>(indices.size());
+  const long limit = options.budget ? std::min(*options.budget, total) : total;
+  std::vector<std::optional<RunRecord>> slots(static_cast<std::size_t>(limit));
+  std::atomic<long> next{0};
+  std::mutex done_mutex;
+  long finished = 0;
+  auto worker = [&] {
+    while (!(options.stop && options.stop->load())) {
+      const long k = next.fetch_add(1);
+      if (k >= limit) return;
+      RunRecord rec = run_one(campaign, indices[static_cast<std::size_t>(k)]);
+      const std::lock_guard<std::mutex> lock(done_mutex);
+      slots[static_cast<std::size_t>(k)] = std::move(rec);
+      ++finished;
+      if (options.progress) options.progress(finished, limit);
+    }
+  };
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(limit)));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+
+  std::vector<RunRecord> out;
+  for (auto& s : slots) {
+    if (s) out.push_back(std::move(*s));
+  }
+  std::sort(out.begin(), out.end(),
+            [](const RunRecord& a, const RunRecord& b) { return a.sample.index < b.sample.index; });
+  return out;
+}
+
+std::string csv_header(const Campaign& campaign) {
+  std::string h = "run,seed";
+  for (const Dispersion& d : campaign.dispersions) h += fmt::format(",{}", d.path);
+  if (!campaign.wind_profiles.empty()) h += ",wind_profile";
+  h += ",status";
+  for (const char* name : kOutcomeNames) h += fmt::format(",{}", name);
+  return h + ",message\n";
+}
+
+std::string csv_row(const Campaign& campaign, const RunRecord& r) {
+  std::string row = fmt::format("{},{}", r.sample.index, r.sample.seed);
+  // fmt::format rather than "," + text: GCC 12 warns falsely (-Wrestrict) on the latter.
+  for (const double v : r.sample.values) row += fmt::format(",{:.17g}", v);
+  if (!campaign.wind_profiles.empty()) {
+    row += fmt::format(
+        ",{}",
+        quoted(campaign.wind_profiles[static_cast<std::size_t>(r.sample.wind_profile)].name));
+  }
+  row += fmt::format(",{}", r.status);
+  for (const double v : r.outcomes) row += fmt::format(",{:.17g}", v);
+  row += fmt::format(",{}\n", quoted(r.message));
+  return row;
+}
+
+RunRecord parse_csv_row(const Campaign& campaign, const std::string& line,
+                        const std::string& where) {
+  const std::vector<std::string> f = split_csv(line);
+  const std::size_t n_disp = campaign.dispersions.size();
+  const std::size_t n_wind = campaign.wind_profiles.empty() ? 0 : 1;
+  const std::size_t expected = 2 + n_disp + n_wind + 1 + kNumOutcomes + 1;
+  if (f.size() != expected) {
+    throw std::runtime_error(
+        fmt::format("{}: expected {} fields, got {}", where, expected, f.size()));
+  }
+  RunRecord r;
+  std::size_t i = 0;
+  r.sample.index = std::stol(f[i++]);
+  r.sample.seed = std::stoull(f[i++]);
+  if (r.sample.seed != run_seed(campaign.master_seed, static_cast<std::uint64_t>(r.sample.index))) {
+    throw std::runtime_error(
+        fmt::format("{}: run {} has seed {}, not the campaign's (another master seed?)", where,
+                    r.sample.index, r.sample.seed));
+  }
+  // The samples are recomputed rather than parsed: the row must be this campaign's.
+  const RunSample expected_sample = sample_run(campaign, r.sample.index);
+  for (std::size_t k = 0; k < n_disp; ++k) (void)parse_number(f[i++], where);
+  i += n_wind;
+  r.sample = expected_sample;
+  r.status = f[i++];
+  for (double& v : r.outcomes) v = parse_number(f[i++], where);
+  r.message = f[i++];
+  if (csv_row(campaign, r) != line + "\n") {
+    throw std::runtime_error(
+        fmt::format("{}: run {} does not match this campaign's samples (was the campaign edited?)",
+                    where, r.sample.index));
+  }
+  return r;
+}
+
+nlohmann::json campaign_statistics(const Campaign& campaign,
+                                   const std::vector<RunRecord>& records) {
+  nlohmann::json j;
+  j["campaign"] = campaign.name;
+  j["campaign_file"] = campaign.file;
+  j["scenario_file"] = campaign.scenario_file;
+  j["master_seed"] = campaign.master_seed;
+  j["runs"] = records.size();
+  nlohmann::json status = nlohmann::json::object();
+  for (const RunRecord& r : records) {
+    status[r.status] = status.value(r.status, 0) + 1;
+  }
+  j["status_counts"] = status;
+  nlohmann::json outcomes = nlohmann::json::object();
+  for (std::size_t k = 0; k < kNumOutcomes; ++k) {
+    std::vector<double> v;
+    double min = std::numeric_limits<double>::infinity(), max = -min;
+    long min_run = -1, max_run = -1;
+    for (const RunRecord& r : records) {
+      const double x = r.outcomes[k];
+      if (!is_success(r.status) || !std::isfinite(x)) continue;
+      v.push_back(x);
+      if (x < min) {
+        min = x;
+        min_run = r.sample.index;
+      }
+      if (x > max) {
+        max = x;
+        max_run = r.sample.index;
+      }
+    }
+    nlohmann::json s;
+    s["count"] = v.size();
+    if (!v.empty()) {
+      // Sums in run-index order: the same bytes whatever the thread count.
+      double sum = 0.0;
+      for (const double x : v) sum += x;
+      const double mean = sum / static_cast<double>(v.size());
+      double sq = 0.0;
+      for (const double x : v) sq += (x - mean) * (x - mean);
+      s["mean"] = mean;
+      s["std"] = v.size() > 1 ? std::sqrt(sq / static_cast<double>(v.size() - 1)) : 0.0;
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      for (const double p : {1.0, 5.0, 50.0, 95.0, 99.0}) {
+        s[fmt::format("p{}", static_cast<int>(p))] = percentile(sorted, p);
+      }
+      s["min"] = min;
+      s["min_run"] = min_run;
+      s["max"] = max;
+      s["max_run"] = max_run;
+    }
+    outcomes[kOutcomeNames[k]] = s;
+  }
+  j["outcomes"] = outcomes;
+  // The landing footprint's mean and covariance (east, north), for the sigma ellipses.
+  std::vector<std::pair<double, double>> pts;
+  for (const RunRecord& r : records) {
+    if (is_success(r.status) && std::isfinite(r.outcomes[2]) && std::isfinite(r.outcomes[3])) {
+      pts.emplace_back(r.outcomes[2], r.outcomes[3]);
+    }
+  }
+  if (pts.size() > 1) {
+    double me = 0.0, mn = 0.0;
+    for (const auto& [e, n] : pts) {
+      me += e;
+      mn += n;
+    }
+    const auto count = static_cast<double>(pts.size());
+    me /= count;
+    mn /= count;
+    double cee = 0.0, cnn = 0.0, cen = 0.0;
+    for (const auto& [e, n] : pts) {
+      cee += (e - me) * (e - me);
+      cnn += (n - mn) * (n - mn);
+      cen += (e - me) * (n - mn);
+    }
+    j["footprint"] = {
+        {"mean_east_m", me},
+        {"mean_north_m", mn},
+        {"cov_m2",
+         {{cee / (count - 1), cen / (count - 1)}, {cen / (count - 1), cnn / (count - 1)}}}};
+  }
+  return j;
+}
+
+std::string footprint_kml(const Campaign& campaign, const std::vector<RunRecord>& records) {
+  const double lat0 = campaign.origin_latitude_deg.value_or(0.0);
+  const double lon0 = campaign.origin_longitude_deg.value_or(0.0);
+  constexpr double kEarthRadius_m = 6371008.8;  // mean radius (IUGG)
+  std::string kml =
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n";
+  kml += fmt::format("<name>{} landing footprint</name>\n", campaign.name);
+  kml += fmt::format(
+      "<Placemark><name>launch</name><Point><coordinates>{:.9f},{:.9f},0</coordinates></Point>"
+      "</Placemark>\n",
+      lon0, lat0);
+  for (const RunRecord& r : records) {
+    if (!is_success(r.status) || !std::isfinite(r.outcomes[2])) continue;
+    const double lat = lat0 + kRadToDeg * r.outcomes[3] / kEarthRadius_m;
+    const double lon =
+        lon0 + kRadToDeg * r.outcomes[2] / (kEarthRadius_m * std::cos(kDegToRad * lat0));
+    kml += fmt::format(
+        "<Placemark><name>run {}</name><Point><coordinates>{:.9f},{:.9f},0</coordinates></Point>"
+        "</Placemark>\n",
+        r.sample.index, lon, lat);
+  }
+  return kml + "</Document>\n</kml>\n";
+}
+
+}  // namespace prps::mc

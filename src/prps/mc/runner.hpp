@@ -1,0 +1,84 @@
+#pragma once
+// Running a campaign: one run per index (never throws: failures become a status and a message),
+// many runs on a pool of threads with results in run-index order whatever the thread count, and
+// the per-run table, its statistics and the footprint KML as text.
+#include <array>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "prps/mc/campaign.hpp"
+#include "prps/sim/simulation.hpp"
+
+namespace prps::mc {
+
+/// Summary outcomes of a run, in the CSV's column order (names carry their units).
+inline constexpr std::array<const char*, 15> kOutcomeNames{"touchdown_speed_m_per_s",
+                                                           "touchdown_vertical_speed_m_per_s",
+                                                           "landing_east_m",
+                                                           "landing_north_m",
+                                                           "peak_riser_tension_N",
+                                                           "peak_opening_load_N",
+                                                           "peak_payload_acceleration_g",
+                                                           "peak_payload_load_factor_g",
+                                                           "max_payload_swing_deg",
+                                                           "max_parachute_swing_deg",
+                                                           "time_of_flight_s",
+                                                           "steps",
+                                                           "rhs_evaluations",
+                                                           "alpha_limited_rows_payload",
+                                                           "alpha_limited_rows_parachute"};
+inline constexpr std::size_t kNumOutcomes = kOutcomeNames.size();
+
+/// Statuses beyond the simulation's: a sample the scenario reader rejects, and any other
+/// exception thrown by a run.
+inline constexpr const char* kStatusInvalidInput = "invalid_input";
+inline constexpr const char* kStatusError = "error";
+
+struct RunRecord {
+  RunSample sample;
+  std::string status;
+  std::string message;
+  std::array<double, kNumOutcomes> outcomes{};  // NaN where the run produced nothing
+};
+
+/// Runs `index` of the campaign. With `result`, the full run (history included) is kept there.
+RunRecord run_one(const Campaign& campaign, long index, sim::RunResult* result = nullptr,
+                  io::Scenario* scenario = nullptr);
+
+/// True for the statuses whose outcomes enter the statistics (completed, ground).
+bool is_success(const std::string& status);
+
+struct ExecuteOptions {
+  int threads = 1;
+  /// Runs this many of `indices` (the first ones) and stops; nullopt: all of them.
+  std::optional<long> budget;
+  /// When set true (e.g. by SIGINT), no new run starts; the runs in flight finish.
+  const std::atomic<bool>* stop = nullptr;
+  /// Called after each finished run with (finished, total) under a lock, from worker threads.
+  std::function<void(long, long)> progress;
+};
+
+/// Runs `indices` on `threads` threads; returns the finished records sorted by run index.
+std::vector<RunRecord> run_many(const Campaign& campaign, const std::vector<long>& indices,
+                                const ExecuteOptions& options);
+
+/// The per-run table (docs/monte_carlo.md): header, and one line per run ending in '\n'.
+std::string csv_header(const Campaign& campaign);
+std::string csv_row(const Campaign& campaign, const RunRecord& record);
+/// Parses a line csv_row wrote (resume, MPI merge); throws std::runtime_error naming `where`.
+RunRecord parse_csv_row(const Campaign& campaign, const std::string& line,
+                        const std::string& where);
+
+/// Campaign statistics of every outcome over the successful runs.
+nlohmann::json campaign_statistics(const Campaign& campaign, const std::vector<RunRecord>& records);
+
+/// The landing points as KML placemarks around the campaign's geographic origin (flat-earth
+/// offsets, adequate over a footprint of kilometres).
+std::string footprint_kml(const Campaign& campaign, const std::vector<RunRecord>& records);
+
+}  // namespace prps::mc

@@ -1,0 +1,188 @@
+// Outputs of `prps run`: byte-identical reruns, atomic writes that never leave a partial or
+// temporary file, and runs that stop early still writing what they computed (docs/cli.md).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "prps/io/output_files.hpp"
+
+namespace prps::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder per test, removed afterwards, so parallel ctest runs never share files.
+class OutputsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / fmt::format("prps_outputs_{}_{}", info->name(), ::getpid());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    // Restore write permission first so a read-only test folder can be removed.
+    std::error_code ec;
+    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(dir_, ec);
+  }
+  fs::path dir_;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `prps run SCENARIO -o OUT --no-wall-time` and returns its exit code.
+int prps_run(const fs::path& scenario, const fs::path& out) {
+  const std::string cmd =
+      fmt::format("'{}' run '{}' -o '{}' --no-wall-time > '{}' 2>&1", PRPS_CLI_PATH,
+                  scenario.string(), out.string(), (out.string() + ".log"));
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// vacuum_check.toml with `line` (e.g. "max_steps = 5") added to the [integrator] table.
+fs::path vacuum_variant(const fs::path& dir, const std::string& integrator_lines) {
+  std::string text = read_file(fs::path(PRPS_SOURCE_DIR) / "scenarios" / "vacuum_check.toml");
+  const std::string table = "[integrator]\n";
+  const std::size_t at = text.find(table);
+  if (at == std::string::npos) throw std::runtime_error("vacuum_check.toml has no [integrator]");
+  text.insert(at + table.size(), integrator_lines);
+  const fs::path p = dir / "variant.toml";
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+// Every file left in `dir` whose name marks it as an unfinished temporary.
+std::vector<std::string> temporaries(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) {
+      found.push_back(e.path().string());
+    }
+  }
+  return found;
+}
+
+TEST_F(OutputsTest, SameScenarioTwiceGivesByteIdenticalOutputs) {
+  const fs::path scenario = fs::path(PRPS_SOURCE_DIR) / "scenarios" / "vacuum_check.toml";
+  ASSERT_EQ(prps_run(scenario, dir_ / "a"), 0) << read_file(dir_ / "a.log");
+  ASSERT_EQ(prps_run(scenario, dir_ / "b"), 0) << read_file(dir_ / "b.log");
+  for (const char* name : {"history.csv", "summary.json"}) {
+    const std::string a = read_file(dir_ / "a" / name);
+    ASSERT_FALSE(a.empty()) << name;
+    EXPECT_TRUE(a == read_file(dir_ / "b" / name)) << name << " differs between two runs";
+  }
+  EXPECT_EQ(read_file(dir_ / "a" / "summary.json").find("wall_time"), std::string::npos);
+  EXPECT_TRUE(temporaries(dir_ / "a").empty());
+}
+
+TEST_F(OutputsTest, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {
+  const fs::path p = dir_ / "out.txt";
+  write_file_atomically(p.string(), "first\n");
+  write_file_atomically(p.string(), "second\n");
+  EXPECT_EQ(read_file(p), "second\n");
+  EXPECT_TRUE(temporaries(dir_).empty());
+}
+
+TEST_F(OutputsTest, AtomicWriteIntoAMissingFolderFailsNamingThePath) {
+  const fs::path p = dir_ / "missing" / "out.txt";
+  try {
+    write_file_atomically(p.string(), "content\n");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_FALSE(fs::exists(dir_ / "missing"));
+}
+
+TEST_F(OutputsTest, AtomicWriteIntoAReadOnlyFolderFailsAndLeavesNothing) {
+  // root ignores permission bits, so the check would not be meaningful there.
+  if (::geteuid() == 0) GTEST_SKIP() << "running as root: folder permissions are not enforced";
+  const fs::path ro = dir_ / "ro";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec, fs::perm_options::replace);
+  const fs::path p = ro / "out.txt";
+  EXPECT_THROW(write_file_atomically(p.string(), "content\n"), std::runtime_error);
+  fs::permissions(ro, fs::perms::owner_all, fs::perm_options::replace);
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_TRUE(temporaries(ro).empty());
+}
+
+TEST_F(OutputsTest, AtomicWriteOverAFolderFailsAndRemovesItsTemporary) {
+  // The temporary is written, then the rename onto a non-empty folder fails: the temporary must
+  // go and the folder must stay as it was.
+  const fs::path p = dir_ / "taken";
+  fs::create_directories(p / "inside");
+  try {
+    write_file_atomically(p.string(), "content\n");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_directory(p / "inside"));
+  EXPECT_TRUE(temporaries(dir_).empty());
+}
+
+struct EarlyStop {
+  std::string integrator_lines;
+  int exit_code;
+  std::string status;
+  std::string message_part;
+};
+
+class EarlyStopTest : public OutputsTest, public ::testing::WithParamInterface<EarlyStop> {};
+
+TEST_P(EarlyStopTest, WritesTheHistorySoFarAndASummarySayingWhy) {
+  const EarlyStop& c = GetParam();
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(prps_run(vacuum_variant(dir_, c.integrator_lines), out), c.exit_code)
+      << read_file(dir_ / "out.log");
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(summary.at("status"), c.status);
+  const std::string message = summary.at("message");
+  EXPECT_NE(message.find(c.message_part), std::string::npos) << message;
+  // The history holds the header and every output row reached, ending at or before the stop.
+  const std::string csv = read_file(out / "history.csv");
+  ASSERT_EQ(csv.rfind("t_s,", 0), 0u);
+  std::istringstream lines(csv);
+  std::string line, last;
+  int rows = -1;
+  while (std::getline(lines, line)) {
+    last = line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 1);
+  EXPECT_EQ(rows, summary.at("statistics").value("output_rows", rows));
+  EXPECT_LE(std::stod(last.substr(0, last.find(','))), summary.at("final").value("t_s", 1e300));
+  EXPECT_TRUE(temporaries(out).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Outputs, EarlyStopTest,
+    ::testing::Values(
+        // Step budget: 5 attempted steps reach past the first output times (exit 5).
+        EarlyStop{"max_steps = 5\n", 5, "step_budget", "max_steps = 5"},
+        // Divergence: the controller wants a step below min_step_s (exit 3).
+        EarlyStop{"min_step_s = 0.04\n", 3, "diverged",
+                  "below min_step_s"}),
+    [](const ::testing::TestParamInfo<EarlyStop>& p) { return p.param.status; });
+
+}  // namespace
+}  // namespace prps::io

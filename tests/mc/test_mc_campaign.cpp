@@ -1,0 +1,265 @@
+// Monte Carlo campaigns (src/prps/mc): located errors for unknown or non-scalar keys, failing
+// runs recorded while the campaign goes on, byte-identical outputs whatever the thread count,
+// a replayed run equal to its row, and a resumed campaign equal to an uninterrupted one.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "prps/io/toml_reader.hpp"
+#include "prps/mc/campaign_run.hpp"
+#include "prps/mc/progress.hpp"
+
+namespace prps::mc {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kData = std::string(PRPS_SOURCE_DIR) + "/tests/mc/data";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("prps_mc_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  return d;
+}
+
+// A campaign over the short test scenario with the given [[dispersion]] text.
+Campaign campaign_with(const std::string& dispersions, long runs = 8) {
+  const std::string text =
+      fmt::format("[campaign]\nscenario = \"short_descent.toml\"\nruns = {}\nmaster_seed = 7\n{}",
+                  runs, dispersions);
+  return campaign_from_toml(text, "inline.toml", kData);
+}
+
+std::string error_of(const std::string& dispersions) {
+  try {
+    (void)campaign_with(dispersions);
+  } catch (const io::ScenarioError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(McCampaign, UnknownKeyIsALocatedErrorBeforeAnyRun) {
+  const std::string msg = error_of(
+      "[[dispersion]]\npath = \"riser.stiffness_N_per_m\"\nlaw = \"normal\"\nmean = 1.0\n"
+      "sigma = 0.1\nmode = \"scale\"\n\n"
+      "[[dispersion]]\npath = \"parachute.inflation.reef_rato\"\nlaw = \"uniform\"\n"
+      "min = 0.4\nmax = 0.5\n");
+  // The campaign file, the line of the [[dispersion]], its index, and the scenario reader's
+  // own diagnosis with its hint.
+  EXPECT_THAT(msg, HasSubstr("inline.toml:12: dispersion 1 ('parachute.inflation.reef_rato')"));
+  EXPECT_THAT(msg, HasSubstr("unknown key 'parachute.inflation.reef_rato'"));
+  EXPECT_THAT(msg, HasSubstr("did you mean 'parachute.inflation.reef_ratio'"));
+}
+
+TEST(McCampaign, NonScalarKeysAndBadLawsAreErrors) {
+  EXPECT_THAT(error_of("[[dispersion]]\npath = \"parachute.inflation\"\nlaw = \"normal\"\n"
+                       "mean = 1.0\nsigma = 0.1\nmode = \"scale\"\n"),
+              HasSubstr("dispersion 0 ('parachute.inflation'): key 'parachute.inflation' of"));
+  EXPECT_THAT(error_of("[[dispersion]]\npath = \"payload.mass_kg\"\nlaw = \"gauss\"\n"),
+              HasSubstr("dispersion[0].law"));
+  EXPECT_THAT(error_of("[[dispersion]]\npath = \"payload.mass_kg\"\nlaw = \"uniform\"\n"
+                       "min = 2.0\nmax = 1.0\n"),
+              HasSubstr("expected max > min"));
+  // A law centred out of the key's range fails with the scenario's range message.
+  EXPECT_THAT(error_of("[[dispersion]]\npath = \"parachute.inflation.reef_ratio\"\n"
+                       "law = \"normal\"\nmean = 1.0\nsigma = 0.1\nmode = \"scale\"\n"),
+              ::testing::Not(HasSubstr("reef_ratio")));
+  EXPECT_THAT(error_of("[[dispersion]]\npath = \"parachute.inflation.reef_ratio\"\n"
+                       "law = \"normal\"\nmean = 3.0\nsigma = 0.1\n"),
+              HasSubstr("key 'parachute.inflation.reef_ratio': expected a number in"));
+  // A key the scenario does not set needs a nominal for relative modes.
+  EXPECT_THAT(error_of("[[dispersion]]\npath = \"payload.aero.normal_scale\"\nlaw = \"normal\"\n"
+                       "mean = 1.0\nsigma = 0.1\nmode = \"scale\"\n"),
+              HasSubstr("give 'nominal'"));
+}
+
+TEST(McCampaign, SamplesApplyWithTheirModes) {
+  const Campaign c = campaign_with(
+      "[[dispersion]]\npath = \"riser.stiffness_N_per_m\"\nlaw = \"normal\"\nmean = 1.0\n"
+      "sigma = 0.1\nmode = \"scale\"\n"
+      "[[dispersion]]\npath = \"initial.x0_m\"\nlaw = \"uniform\"\nmin = -5.0\nmax = 5.0\n"
+      "mode = \"offset\"\n"
+      "[[dispersion]]\npath = \"integrator.max_steps\"\nlaw = \"uniform\"\nmin = 1000\n"
+      "max = 2000\n");
+  const RunSample s = sample_run(c, 3);
+  const io::Scenario sc = scenario_for_run(c, s);
+  EXPECT_DOUBLE_EQ(sc.params.riser.stiffness_N_per_m, s.values[0]);
+  EXPECT_NEAR(s.values[0] / 1e6, 1.0, 0.5);
+  EXPECT_DOUBLE_EQ(sc.q0[system::kX0], s.values[1]);
+  EXPECT_NEAR(s.values[1], 1800.0, 5.0);
+  EXPECT_EQ(static_cast<double>(sc.integrator.max_steps), s.values[2]);  // integer key: rounded
+  EXPECT_EQ(s.values[2], std::round(s.values[2]));
+}
+
+TEST(McCampaign, FailingRunsAreRecordedAndTheCampaignGoesOn) {
+  // A step budget between 5 and 400 steps exhausts some runs; a reef ratio up to 1.2 makes
+  // some samples invalid (reef_ratio must be in (0, 1]).
+  const Campaign c = campaign_with(
+      "[[dispersion]]\npath = \"integrator.max_steps\"\nlaw = \"uniform\"\nmin = 5\nmax = 400\n"
+      "[[dispersion]]\npath = \"parachute.inflation.reef_ratio\"\nlaw = \"uniform\"\n"
+      "min = 0.3\nmax = 1.2\n",
+      16);
+  ExecuteOptions o;
+  o.threads = 2;
+  std::vector<long> all(16);
+  for (long i = 0; i < 16; ++i) all[static_cast<std::size_t>(i)] = i;
+  const std::vector<RunRecord> r = run_many(c, all, o);
+  ASSERT_EQ(r.size(), 16u);
+  std::map<std::string, int> count;
+  for (const RunRecord& rec : r) ++count[rec.status];
+  EXPECT_GT(count["step_budget"], 0);
+  EXPECT_GT(count[kStatusInvalidInput], 0);
+  EXPECT_GT(count["completed"], 0);
+  for (const RunRecord& rec : r) {
+    if (rec.status == kStatusInvalidInput) {
+      EXPECT_THAT(rec.message, HasSubstr("parachute.inflation.reef_ratio"));
+      EXPECT_TRUE(std::isnan(rec.outcomes[0]));
+    }
+    if (rec.status == "step_budget") {
+      EXPECT_FALSE(rec.message.empty());
+    }
+  }
+  // The statistics count only the successful runs.
+  const nlohmann::json stats = campaign_statistics(c, r);
+  EXPECT_EQ(stats["outcomes"]["peak_riser_tension_N"]["count"].get<int>(), count["completed"]);
+}
+
+TEST(McCampaign, OutputsAreByteIdenticalWhateverTheThreadCount) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  std::string first_runs, first_stats;
+  for (const int threads : {1, 2, 3}) {
+    CampaignRunOptions o;
+    o.out_dir = fresh_dir(fmt::format("threads{}", threads)).string();
+    o.threads = threads;
+    const CampaignRunReport rep = run_campaign(c, o);
+    ASSERT_TRUE(rep.complete);
+    const std::string runs = read(fs::path(o.out_dir) / kRunsFile);
+    const std::string stats = read(fs::path(o.out_dir) / kStatisticsFile);
+    if (threads == 1) {
+      first_runs = runs;
+      first_stats = stats;
+      EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / kKmlFile));
+      EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), c.runs + 1);
+    } else {
+      EXPECT_EQ(runs, first_runs) << threads << " threads";
+      EXPECT_EQ(stats, first_stats) << threads << " threads";
+    }
+    fs::remove_all(o.out_dir);
+  }
+}
+
+TEST(McCampaign, ReplayedRunEqualsItsCampaignRow) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  CampaignRunOptions o;
+  o.out_dir = fresh_dir("only").string();
+  o.threads = 2;
+  ASSERT_TRUE(run_campaign(c, o).complete);
+  std::istringstream table(read(fs::path(o.out_dir) / kRunsFile));
+  std::string row;
+  for (int i = 0; i <= 17; ++i) std::getline(table, row);  // header, then runs 0..16
+  std::getline(table, row);                                // run 17
+  EXPECT_EQ(csv_row(c, run_one(c, 17)), row + "\n");
+  // The CLI's --only writes the header and the same row.
+  const std::string cmd = fmt::format("'{}' mc '{}' -o '{}' --only 17 > /dev/null", PRPS_CLI_PATH,
+                                      kData + "/campaign.toml", o.out_dir);
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(read(fs::path(o.out_dir) / "run_17.csv"), csv_header(c) + row + "\n");
+  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "run_17" / "history.csv"));
+  fs::remove_all(o.out_dir);
+}
+
+TEST(McCampaign, ResumedCampaignEqualsAnUninterruptedOne) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  CampaignRunOptions whole;
+  whole.out_dir = fresh_dir("whole").string();
+  whole.threads = 1;
+  ASSERT_TRUE(run_campaign(c, whole).complete);
+
+  // A budget of 7 runs stops the campaign as Ctrl-C would: a partial table, no final files.
+  CampaignRunOptions part = whole;
+  part.out_dir = fresh_dir("resumed").string();
+  part.threads = 2;
+  part.max_runs = 7;
+  CampaignRunReport rep = run_campaign(c, part);
+  EXPECT_FALSE(rep.complete);
+  EXPECT_EQ(rep.finished, 7);
+  EXPECT_TRUE(fs::exists(fs::path(part.out_dir) / kPartialFile));
+  EXPECT_FALSE(fs::exists(fs::path(part.out_dir) / kRunsFile));
+  // Resume twice: 7 more under the budget, then the rest.
+  part.resume = true;
+  rep = run_campaign(c, part);
+  EXPECT_EQ(rep.finished, 14);
+  EXPECT_EQ(rep.new_runs, 7);
+  part.max_runs.reset();
+  rep = run_campaign(c, part);
+  EXPECT_TRUE(rep.complete);
+  EXPECT_EQ(rep.new_runs, c.runs - 14);
+  EXPECT_FALSE(fs::exists(fs::path(part.out_dir) / kPartialFile));
+  for (const char* f : {kRunsFile, kStatisticsFile, kKmlFile}) {
+    EXPECT_EQ(read(fs::path(part.out_dir) / f), read(fs::path(whole.out_dir) / f)) << f;
+  }
+  fs::remove_all(whole.out_dir);
+  fs::remove_all(part.out_dir);
+}
+
+TEST(McCampaign, StopFlagKeepsTheFinishedRuns) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  std::atomic<bool> stop{false};
+  CampaignRunOptions o;
+  o.out_dir = fresh_dir("stop").string();
+  o.threads = 1;
+  o.stop = &stop;
+  o.progress = [&stop](long done, long) {
+    if (done == 5) stop.store(true);  // as SIGINT after the fifth run
+  };
+  const CampaignRunReport rep = run_campaign(c, o);
+  EXPECT_FALSE(rep.complete);
+  EXPECT_EQ(rep.finished, 5);
+  const std::string partial = read(fs::path(o.out_dir) / kPartialFile);
+  EXPECT_EQ(std::count(partial.begin(), partial.end(), '\n'), 6);
+  fs::remove_all(o.out_dir);
+}
+
+TEST(McCampaign, ResumeRejectsAnotherCampaignsTable) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  CampaignRunOptions o;
+  o.out_dir = fresh_dir("other").string();
+  o.max_runs = 3;
+  (void)run_campaign(c, o);
+  Campaign other = c;
+  other.master_seed += 1;
+  o.resume = true;
+  try {
+    (void)run_campaign(other, o);
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not the campaign's"));
+  }
+  fs::remove_all(o.out_dir);
+}
+
+TEST(McCampaign, ProgressLineShowsRateAndEta) {
+  EXPECT_EQ(ProgressLine::format(50, 200, 10.0),
+            "mc [######                  ] 50/200 runs  5.0 runs/s  ETA 30 s");
+}
+
+}  // namespace
+}  // namespace prps::mc

@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""Plots of a Monte Carlo campaign folder (prps mc): the landing footprint with its 1-, 2- and
+3-sigma ellipses (footprint.png) and histograms of the load outcomes (loads.png).
+
+Usage: /usr/bin/python3 tools/plot_mc.py DIR   (reads DIR/runs.csv, writes DIR/*.png)
+
+Plain Python plus matplotlib: no NumPy, so any python3 with matplotlib will do.
+"""
+
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SUCCESS = {"completed", "ground"}
+LOADS = [
+    ("peak_riser_tension_N", "peak riser tension [MN]", 1e-6),
+    ("peak_opening_load_N", "peak opening load [MN]", 1e-6),
+    ("peak_payload_acceleration_g", "peak payload acceleration [g]", 1.0),
+    ("touchdown_speed_m_per_s", "touchdown speed [m/s]", 1.0),
+    ("max_payload_swing_deg", "max payload swing [deg]", 1.0),
+    ("time_of_flight_s", "time of flight [s]", 1.0),
+]
+
+
+def read_runs(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        return [row for row in csv.DictReader(f) if row["status"] in SUCCESS]
+
+
+def finite(values):
+    return [v for v in values if math.isfinite(v)]
+
+
+def ellipse(mean_e, mean_n, cov, k, points=181):
+    """The k-sigma ellipse of a 2x2 covariance, from its closed-form eigen decomposition."""
+    a, b, d = cov[0][0], cov[0][1], cov[1][1]
+    half_trace, det = 0.5 * (a + d), a * d - b * b
+    disc = math.sqrt(max(half_trace * half_trace - det, 0.0))
+    l1, l2 = half_trace + disc, max(half_trace - disc, 0.0)
+    angle = 0.5 * math.atan2(2.0 * b, a - d)
+    r1, r2 = k * math.sqrt(l1), k * math.sqrt(l2)
+    c, s = math.cos(angle), math.sin(angle)
+    xs, ys = [], []
+    for i in range(points):
+        t = 2.0 * math.pi * i / (points - 1)
+        x, y = r1 * math.cos(t), r2 * math.sin(t)
+        xs.append(mean_e + c * x - s * y)
+        ys.append(mean_n + s * x + c * y)
+    return xs, ys
+
+
+def footprint(rows, out):
+    pts = [(float(r["landing_east_m"]), float(r["landing_north_m"])) for r in rows]
+    pts = [p for p in pts if all(math.isfinite(v) for v in p)]
+    fig, ax = plt.subplots(figsize=(6.5, 6))
+    ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=8, alpha=0.6, label=f"{len(pts)} runs")
+    if len(pts) > 2:
+        n = len(pts)
+        me = sum(p[0] for p in pts) / n
+        mn = sum(p[1] for p in pts) / n
+        cee = sum((p[0] - me) ** 2 for p in pts) / (n - 1)
+        cnn = sum((p[1] - mn) ** 2 for p in pts) / (n - 1)
+        cen = sum((p[0] - me) * (p[1] - mn) for p in pts) / (n - 1)
+        for k, style in ((1, "-"), (2, "--"), (3, ":")):
+            xs, ys = ellipse(me, mn, [[cee, cen], [cen, cnn]], k)
+            ax.plot(xs, ys, "k" + style, lw=1, label=f"{k} sigma")
+        ax.plot([me], [mn], "k+", ms=10)
+    ax.plot([0], [0], "r^", label="launch point")
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_title("landing footprint")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def loads(rows, out):
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5))
+    for ax, (col, label, scale) in zip(axes.flat, LOADS):
+        values = finite([float(r[col]) * scale for r in rows if col in r])
+        if values:
+            ax.hist(values, bins=max(10, min(50, len(values) // 10)), color="tab:blue", alpha=0.8)
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        ax.grid(True, alpha=0.3)
+    fig.suptitle("load and descent outcomes")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) != 2:
+        sys.exit(__doc__)
+    folder = argv[1]
+    rows = read_runs(os.path.join(folder, "runs.csv"))
+    footprint(rows, os.path.join(folder, "footprint.png"))
+    loads(rows, os.path.join(folder, "loads.png"))
+    print(f"wrote {folder}/footprint.png and {folder}/loads.png")
+
+
+if __name__ == "__main__":
+    main(sys.argv)
