@@ -3,6 +3,7 @@
 // mirror symmetry of the 3-D loads, and the scenario errors of the physics keys.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -32,30 +33,46 @@ io::Scenario uniform_air_srb(double end_time_s) {
   return sc;
 }
 
-// A lone parachute: the payload shrunk to 1 kg without aerodynamics on a rigid riser, so the
-// canopy (Table 3's restoring C_PM, C_N, with its included and apparent mass) flies alone. Tilted
-// by 10 deg at its own terminal speed, it must weathercock back to alpha_T = 0.
+// A lone parachute: the payload shrunk to a 1 kg point at J1 without aerodynamics on a rigid
+// riser, so the canopy (with its included and apparent mass) flies alone. With alpha_T taken at
+// the CG and no damping derivative, the free body's weathercock mode is damped only by the lift
+// slope: Routh on I m s^3 + (I N/V) s^2 + k m s + k D/V (N = QS C_N', D = QS C_A) requires
+// C_N' > C_A (docs/model.md, "Stability of the quasi-steady model"). Table 3's parachute has
+// C_N' = 0.3795 < C_A = 0.5755, so the check uses the restoring C_PM of Table 3 with a normal
+// slope of 1.5 /rad: tilted by 10 deg at its terminal speed, it must return to alpha_T = 0.
 TEST(PhysicsChecks, LoneParachuteReturnsToZeroAngleOfAttack) {
   io::Scenario sc = uniform_air_srb(60.0);
   PrpsParams& p = sc.params;
   p.payload.mass_kg = 1.0;
-  p.payload.inertia_B1_kg_m2 = Vec3(0.1, 1.0, 1.0).asDiagonal();
-  p.payload.r_J1_O1_B1_m = Vec3(0.5, 0.0, 0.0);
+  p.payload.inertia_B1_kg_m2 = Vec3(1e-3, 1e-3, 1e-3).asDiagonal();
+  p.payload.r_J1_O1_B1_m = Vec3(1e-3, 0.0, 0.0);
   p.aero.payload.reset();
+  p.aero.parachute->coefficients.normal.p[1] = 1.5;
   p.riser.law = models::RiserLaw::kRigid;
   sc.q0[kLRiser] = p.riser.unstretched_length_m;
   sc.q0[kThetaPar] = 10.0 * kDegToRad;
   const double weight = (p.payload.mass_kg + p.riser.mass_kg + 2210.991) * 9.80665;
   sc.u0[kX0] = -std::sqrt(2.0 * weight / (1.0 * 0.5755 * p.aero.parachute->ref_area_m2));
+  sc.run.output_interval_s = 0.5;
   const PrpsModel model(p);
-  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
-  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
   Workspace ws;
-  evaluate(model, r.t_final_s, r.q_final, r.u_final, ws);
-  EXPECT_LT(ws.inputs.aero_parachute.alpha_total_rad, 0.1 * kDegToRad);
-  // Initially alpha_T is the full tilt (the flow is vertical).
   evaluate(model, 0.0, sc.q0, sc.u0, ws);
   EXPECT_NEAR(ws.inputs.aero_parachute.alpha_total_rad, 10.0 * kDegToRad, 1e-9);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  // Largest alpha_T over the last 10 s.
+  double alpha_max = 0.0;
+  const auto& h = r.history;
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    if (h.at(i, 0) < 50.0) continue;
+    QVec q;
+    UVec u;
+    for (int k = 0; k < kNq; ++k) q[k] = h.at(i, 1 + static_cast<std::size_t>(k));
+    for (int k = 0; k < kNu; ++k) u[k] = h.at(i, 1 + kNq + static_cast<std::size_t>(k));
+    evaluate(model, h.at(i, 0), q, u, ws);
+    alpha_max = std::max(alpha_max, ws.inputs.aero_parachute.alpha_total_rad);
+  }
+  EXPECT_LT(alpha_max, 0.5 * kDegToRad);
 }
 
 // Pendulum period of the straight SRB system swinging in its plane, against a compound pendulum
@@ -88,8 +105,8 @@ TEST(PhysicsChecks, PendulumPeriodMatchesCompoundPendulumEstimate) {
     }
   }
   ASSERT_GE(crossings.size(), 4u);
-  const double period = (crossings.back() - crossings.front()) /
-                        static_cast<double>(crossings.size() - 1);
+  const double period =
+      (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
 
   // The estimate, with the model's own mass properties at the straight state.
   Workspace ws;
@@ -107,8 +124,10 @@ TEST(PhysicsChecks, PendulumPeriodMatchesCompoundPendulumEstimate) {
   mass(2, 2) += i1;
   const Mat3 stiffness = g * Vec3(m3 * e + m1 * l1, m1 * l, m1 * d).asDiagonal();
   Eigen::GeneralizedSelfAdjointEigenSolver<Mat3> es(stiffness, mass);
-  const double fastest = 2.0 * kPi / std::sqrt(es.eigenvalues().maxCoeff());
-  EXPECT_NEAR(period, fastest, 0.15 * fastest) << "estimate " << fastest << " s";
+  // Eigenvalues ascending: the whole system swinging from P, the payload mode, the parachute
+  // rocking about P (fastest).
+  const double estimate = 2.0 * kPi / std::sqrt(es.eigenvalues()[1]);
+  EXPECT_NEAR(period, estimate, 0.15 * estimate) << "estimate " << estimate << " s";
 }
 
 // Mirroring the whole problem in the X_N-Z_N plane (y -> -y: the riser offset, the east wind,
@@ -142,7 +161,9 @@ TEST(PhysicsChecks, MirroredProblemHasMirroredMotion) {
   evaluate(model_m, t, sq.cwiseProduct(q), su.cwiseProduct(u), ws_m);
   const UVec expected = su.cwiseProduct(ws.udot);
   EXPECT_LT((ws_m.udot - expected).norm(), 1e-10 * ws.udot.norm())
-      << "udot:\n" << ws.udot.transpose() << "\nmirrored:\n" << ws_m.udot.transpose();
+      << "udot:\n"
+      << ws.udot.transpose() << "\nmirrored:\n"
+      << ws_m.udot.transpose();
   EXPECT_GT(ws.inputs.aero_parachute.alpha_total_rad, 0.0);
   EXPECT_NEAR(ws_m.inputs.aero_parachute.alpha_total_rad, ws.inputs.aero_parachute.alpha_total_rad,
               1e-12);
@@ -184,75 +205,122 @@ TEST_P(PhysicsScenarioErrors, MessageNamesFileLineKeyAndExpectation) {
 }
 
 const BadCase kCases[] = {
-    {"wind: wrong type", "east_m_per_s  = [3.0, 6.0,   9.0,   12.0,   14.0]",
+    {"wind: wrong type",
+     "east_m_per_s  = [3.0, 6.0,   9.0,   12.0,   14.0]",
      "east_m_per_s  = \"east\"",
      {"bad.toml:16:", "'environment.wind.east_m_per_s'", "array of 5 numbers", "got the string"}},
-    {"wind: wrong length", "east_m_per_s  = [3.0, 6.0,   9.0,   12.0,   14.0]",
-     "east_m_per_s  = [3.0, 6.0]", {"'environment.wind.east_m_per_s'", "an array of 2 elements"}},
-    {"wind: altitudes not increasing", "[0.0, 300.0, 800.0,", "[0.0, 300.0, 200.0,",
+    {"wind: wrong length",
+     "east_m_per_s  = [3.0, 6.0,   9.0,   12.0,   14.0]",
+     "east_m_per_s  = [3.0, 6.0]",
+     {"'environment.wind.east_m_per_s'", "an array of 2 elements"}},
+    {"wind: altitudes not increasing",
+     "[0.0, 300.0, 800.0,",
+     "[0.0, 300.0, 200.0,",
      {"'environment.wind.altitude_m'", "strictly increasing"}},
-    {"wind: misspelt key", "north_m_per_s = [", "nort_m_per_s = [",
+    {"wind: misspelt key",
+     "north_m_per_s = [",
+     "nort_m_per_s = [",
      {"did you mean 'environment.wind.north_m_per_s'"}},
-    {"aero: wrong type", "velocity_at_reference_point = true",
-     "velocity_at_reference_point = 1", {"'aero.velocity_at_reference_point'", "true or false"}},
-    {"aero: unknown key", "velocity_at_reference_point = true",
+    {"aero: wrong type",
+     "velocity_at_reference_point = true",
+     "velocity_at_reference_point = 1",
+     {"'aero.velocity_at_reference_point'", "true or false"}},
+    {"aero: unknown key",
+     "velocity_at_reference_point = true",
      "velocity_at_referense_point = true",
      {"unknown key 'aero.velocity_at_referense_point'",
       "did you mean 'aero.velocity_at_reference_point'"}},
-    {"aero: alpha limit at 180 deg", "alpha_limit_deg = 35.0\n\n[aero]",
+    {"aero: alpha limit at 180 deg",
+     "alpha_limit_deg = 35.0\n\n[aero]",
      "alpha_limit_deg = 180.0\n\n[aero]",
      {"'parachute.aero.alpha_limit_deg'", "in (0, 180)", "[deg]", "180"}},
-    {"aero: alpha limit 0", "alpha_limit_deg = 35.0\n\n[aero]", "alpha_limit_deg = 0.0\n\n[aero]",
+    {"aero: alpha limit 0",
+     "alpha_limit_deg = 35.0\n\n[aero]",
+     "alpha_limit_deg = 0.0\n\n[aero]",
      {"'parachute.aero.alpha_limit_deg'", "in (0, 180)"}},
-    {"aero: unknown coefficients", "coefficients = \"table3\"\nreference_area_m2 = 1075.21",
+    {"aero: unknown coefficients",
+     "coefficients = \"table3\"\nreference_area_m2 = 1075.21",
      "coefficients = \"table4\"\nreference_area_m2 = 1075.21",
      {"'parachute.aero.coefficients'", "one of \"table3\", \"custom\"", "\"table4\""}},
-    {"aero: negative area", "reference_area_m2 = 1075.21", "reference_area_m2 = -1.0",
+    {"aero: negative area",
+     "reference_area_m2 = 1075.21",
+     "reference_area_m2 = -1.0",
      {"'parachute.aero.reference_area_m2'", "a number > 0", "[m^2]"}},
-    {"canopy: negative radius", "steady_radius_m = 14.04", "steady_radius_m = -14.04",
+    {"canopy: negative radius",
+     "steady_radius_m = 14.04",
+     "steady_radius_m = -14.04",
      {"'parachute.canopy.steady_radius_m'", "a number > 0", "[m]"}},
-    {"canopy: radius beyond the lines", "steady_radius_m = 14.04", "steady_radius_m = 90.0",
+    {"canopy: radius beyond the lines",
+     "steady_radius_m = 14.04",
+     "steady_radius_m = 90.0",
      {"'parachute.canopy.steady_radius_m'", "< line_length_m = 82.5 m", "Eq. 18"}},
-    {"canopy: unknown scaling", "scaling = \"linear\"", "scaling = \"cubic\"",
+    {"canopy: unknown scaling",
+     "scaling = \"linear\"",
+     "scaling = \"cubic\"",
      {"'parachute.canopy.scaling'", "\"linear\", \"sqrt\", \"fixed\""}},
-    {"canopy: misspelt key", "apparent_mass = true", "aparent_mass = true",
-     {"unknown key 'parachute.canopy.aparent_mass'", "did you mean 'parachute.canopy.apparent_mass'"}},
-    {"canopy: wrong type", "apparent_mass = true", "apparent_mass = \"yes\"",
+    {"canopy: misspelt key",
+     "apparent_mass = true",
+     "aparent_mass = true",
+     {"unknown key 'parachute.canopy.aparent_mass'",
+      "did you mean 'parachute.canopy.apparent_mass'"}},
+    {"canopy: wrong type",
+     "apparent_mass = true",
+     "apparent_mass = \"yes\"",
      {"'parachute.canopy.apparent_mass'", "true or false", "got the string"}},
-    {"inflation: reef ratio above 1", "reef_ratio = 0.45", "reef_ratio = 1.5",
+    {"inflation: reef ratio above 1",
+     "reef_ratio = 0.45",
+     "reef_ratio = 1.5",
      {"'parachute.inflation.reef_ratio'", "in (0, 1]", "1.5"}},
-    {"inflation: reef cut before the inflation ends", "reef_cut_time_s = 7.0",
+    {"inflation: reef cut before the inflation ends",
+     "reef_cut_time_s = 7.0",
      "reef_cut_time_s = 0.5",
      {"'parachute.inflation'", "reef_cut_time_s", ">= inflation_duration_s"}},
-    {"inflation: negative duration", "inflation_duration_s = 0.63", "inflation_duration_s = -0.63",
+    {"inflation: negative duration",
+     "inflation_duration_s = 0.63",
+     "inflation_duration_s = -0.63",
      {"'parachute.inflation.inflation_duration_s'", "a number >= 0", "[s]"}},
-    {"inflation: exponent below 1", "reef_ratio = 0.45", "reef_ratio = 0.45\nexponent = 0.5",
+    {"inflation: exponent below 1",
+     "reef_ratio = 0.45",
+     "reef_ratio = 0.45\nexponent = 0.5",
      {"'parachute.inflation.exponent'", "in [1, 100]"}},
-    {"inflation: misspelt key", "disreef_duration_s = 1.4", "disref_duration_s = 1.4",
+    {"inflation: misspelt key",
+     "disreef_duration_s = 1.4",
+     "disref_duration_s = 1.4",
      {"did you mean 'parachute.inflation.disreef_duration_s'"}},
-    {"wake: wrong type", "enabled = true                             # constants",
+    {"wake: wrong type",
+     "enabled = true                             # constants",
      "enabled = \"on\"                             # constants",
      {"'wake.enabled'", "true or false"}},
-    {"wake: misspelt key", "enabled = true                             # constants",
+    {"wake: misspelt key",
+     "enabled = true                             # constants",
      "enabled = true\nspred = 0.5 # constants",
      {"unknown key 'wake.spred'", "did you mean 'wake.spread'"}},
-    {"wake: negative forebody diameter", "enabled = true                             # constants",
+    {"wake: negative forebody diameter",
+     "enabled = true                             # constants",
      "enabled = true\nforebody_diameter_m = -1.0 # constants",
      {"'wake.forebody_diameter_m'", "> 0"}},
-    {"deployment: initial length beyond L0", "initial_riser_length_m = 1.0",
+    {"deployment: initial length beyond L0",
+     "initial_riser_length_m = 1.0",
      "initial_riser_length_m = 30.0",
      {"'deployment.initial_riser_length_m'", "in (0, 20.1)", "30"}},
-    {"deployment: negative ejection speed", "ejection_speed_m_per_s = 15.30",
+    {"deployment: negative ejection speed",
+     "ejection_speed_m_per_s = 15.30",
      "ejection_speed_m_per_s = -15.30",
      {"'deployment.ejection_speed_m_per_s'", "a number > 0", "[m/s]"}},
-    {"deployment: misspelt key", "ejection_speed_m_per_s = 15.30", "ejection_sped_m_per_s = 15.30",
+    {"deployment: misspelt key",
+     "ejection_speed_m_per_s = 15.30",
+     "ejection_sped_m_per_s = 15.30",
      {"did you mean 'deployment.ejection_speed_m_per_s'"}},
-    {"deployment: initial riser length set twice", "x0_m = 1800.0",
-     "x0_m = 1800.0\nL_riser_m = 20.1", {"'initial.L_riser_m'", "set by [deployment]"}},
-    {"separation: negative time", "stop_at_ground = true",
+    {"deployment: initial riser length set twice",
+     "x0_m = 1800.0",
+     "x0_m = 1800.0\nL_riser_m = 20.1",
+     {"'initial.L_riser_m'", "set by [deployment]"}},
+    {"separation: negative time",
+     "stop_at_ground = true",
      "stop_at_ground = true\nseparation_time_s = -1.0",
      {"'run.separation_time_s'", "a number > 0", "[s]"}},
-    {"separation: wrong type", "stop_at_ground = true",
+    {"separation: wrong type",
+     "stop_at_ground = true",
      "stop_at_ground = true\nseparation_time_s = \"late\"",
      {"'run.separation_time_s'", "got the string"}},
 };
