@@ -75,8 +75,12 @@ void mass_matrix_bench(benchmark::State& state) {
     benchmark::DoNotOptimize(M.data());
   }
 }
-void BM_MassMatrixBlockAware(benchmark::State& state) { mass_matrix_bench<true>(state); }
-void BM_MassMatrixDense(benchmark::State& state) { mass_matrix_bench<false>(state); }
+void BM_MassMatrixBlockAware(benchmark::State& state) {
+  mass_matrix_bench<true>(state);
+}
+void BM_MassMatrixDense(benchmark::State& state) {
+  mass_matrix_bench<false>(state);
+}
 BENCHMARK(BM_MassMatrixBlockAware);
 BENCHMARK(BM_MassMatrixDense);
 
@@ -101,8 +105,12 @@ void solve_bench(benchmark::State& state) {
     benchmark::DoNotOptimize(x.data());
   }
 }
-void BM_SolveCholesky(benchmark::State& state) { solve_bench<true>(state); }
-void BM_SolveEigenLu(benchmark::State& state) { solve_bench<false>(state); }
+void BM_SolveCholesky(benchmark::State& state) {
+  solve_bench<true>(state);
+}
+void BM_SolveEigenLu(benchmark::State& state) {
+  solve_bench<false>(state);
+}
 BENCHMARK(BM_SolveCholesky);
 BENCHMARK(BM_SolveEigenLu);
 

@@ -174,7 +174,8 @@ py::dict monte_carlo(const std::filesystem::path& campaign_path, int threads) {
     std::vector<long> all(static_cast<std::size_t>(c.runs));
     for (long i = 0; i < c.runs; ++i) all[static_cast<std::size_t>(i)] = i;
     mc::ExecuteOptions o;
-    o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    o.threads =
+        threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     records = mc::run_many(c, all, o);
   }
   const std::size_t n = records.size();

@@ -180,8 +180,7 @@ INSTANTIATE_TEST_SUITE_P(
         // Step budget: 5 attempted steps reach past the first output times (exit 5).
         EarlyStop{"max_steps = 5\n", 5, "step_budget", "max_steps = 5"},
         // Divergence: the controller wants a step below min_step_s (exit 3).
-        EarlyStop{"min_step_s = 0.04\n", 3, "diverged",
-                  "below min_step_s"}),
+        EarlyStop{"min_step_s = 0.04\n", 3, "diverged", "below min_step_s"}),
     [](const ::testing::TestParamInfo<EarlyStop>& p) { return p.param.status; });
 
 }  // namespace

@@ -42,45 +42,73 @@ TEST_P(ScenarioErrors, MessageNamesFileLineKeyAndExpectation) {
   } catch (const ScenarioError& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("bad.toml", 0), 0u) << msg;
-    for (const char* s : c.expected) EXPECT_NE(msg.find(s), std::string::npos) << c.label << ": " << msg;
+    for (const char* s : c.expected)
+      EXPECT_NE(msg.find(s), std::string::npos) << c.label << ": " << msg;
   }
 }
 
 const BadCase kCases[] = {
-    {"negative mass", "mass_kg = 69321.0", "mass_kg = -5.0",
+    {"negative mass",
+     "mass_kg = 69321.0",
+     "mass_kg = -5.0",
      {"bad.toml:14:", "'payload.mass_kg'", "a number > 0", "[kg]", "-5"}},
-    {"wrong type", "mass_kg = 69321.0", "mass_kg = \"heavy\"",
+    {"wrong type",
+     "mass_kg = 69321.0",
+     "mass_kg = \"heavy\"",
      {"'payload.mass_kg'", "got the string \"heavy\""}},
-    {"unknown key with suggestion", "damping_N_s_per_m = 1.3e5", "dampng_N_s_per_m = 1.3e5",
-     {"bad.toml:22:", "unknown key 'riser.dampng_N_s_per_m'", "did you mean 'riser.damping_N_s_per_m'"}},
-    {"misspelt required key", "stiffness_N_per_m = 1e7", "stifness_N_per_m = 1e7",
+    {"unknown key with suggestion",
+     "damping_N_s_per_m = 1.3e5",
+     "dampng_N_s_per_m = 1.3e5",
+     {"bad.toml:22:", "unknown key 'riser.dampng_N_s_per_m'",
+      "did you mean 'riser.damping_N_s_per_m'"}},
+    {"misspelt required key",
+     "stiffness_N_per_m = 1e7",
+     "stifness_N_per_m = 1e7",
      {"missing required key 'riser.stiffness_N_per_m'", "found 'riser.stifness_N_per_m'"}},
-    {"missing required key", "unstretched_length_m = 20.1\n", "",
+    {"missing required key",
+     "unstretched_length_m = 20.1\n",
+     "",
      {"missing required key 'riser.unstretched_length_m'", "a number > 0", "[m]"}},
-    {"missing required table", "[payload]", "[payload_typo]",
-     {"missing required table [payload]"}},
-    {"non-positive-definite inertia", "inertia_kg_m2 = [2259151.0, 9667065.6, 9667065.6]",
+    {"missing required table", "[payload]", "[payload_typo]", {"missing required table [payload]"}},
+    {"non-positive-definite inertia",
+     "inertia_kg_m2 = [2259151.0, 9667065.6, 9667065.6]",
      "inertia_kg_m2 = [2259151.0, -1.0, 9667065.6]",
      {"'payload.inertia_kg_m2'", "not positive definite"}},
-    {"inertia triangle inequality", "inertia_kg_m2 = [2259151.0, 9667065.6, 9667065.6]",
-     "inertia_kg_m2 = [1.0, 1.0, 9667065.6]", {"triangle inequality"}},
-    {"asymmetric inertia", "inertia_kg_m2 = [2259151.0, 9667065.6, 9667065.6]",
+    {"inertia triangle inequality",
+     "inertia_kg_m2 = [2259151.0, 9667065.6, 9667065.6]",
+     "inertia_kg_m2 = [1.0, 1.0, 9667065.6]",
+     {"triangle inequality"}},
+    {"asymmetric inertia",
+     "inertia_kg_m2 = [2259151.0, 9667065.6, 9667065.6]",
      "inertia_kg_m2 = [[2259151.0, 5.0, 0.0], [0.0, 9667065.6, 0.0], [0.0, 0.0, 9667065.6]]",
      {"not symmetric"}},
-    {"vector of wrong size", "riser_attachment_m = [25.0, 0.0, 0.0]", "riser_attachment_m = [25.0, 0.0]",
+    {"vector of wrong size",
+     "riser_attachment_m = [25.0, 0.0, 0.0]",
+     "riser_attachment_m = [25.0, 0.0]",
      {"'payload.riser_attachment_m'", "array of 3 numbers", "2 elements"}},
-    {"bad choice", "law = \"tension_only\"", "law = \"bungee\"",
+    {"bad choice",
+     "law = \"tension_only\"",
+     "law = \"bungee\"",
      {"'riser.law'", "\"tension_only\", \"linear_two_way\", \"rigid\"", "\"bungee\""}},
     {"atmosphere", "atmosphere = \"none\"", "atmosphere = \"mars\"", {"'environment.atmosphere'"}},
-    {"non-positive riser length", "L_riser_m = 20.167980678465", "L_riser_m = 0.0",
+    {"non-positive riser length",
+     "L_riser_m = 20.167980678465",
+     "L_riser_m = 0.0",
      {"'initial.L_riser_m'", "a number > 0"}},
-    {"euler singularity", "psi_pay_deg = 5.0", "psi_pay_deg = 90.0",
+    {"euler singularity",
+     "psi_pay_deg = 5.0",
+     "psi_pay_deg = 90.0",
      {"'initial.psi_pay_deg'", "singularity"}},
     {"missing altitude", "x0_m = 1800.0\n", "", {"missing required key 'initial.x0_m'"}},
-    {"bad integrator", "method = \"dopri45\"", "method = \"euler\"", {"'integrator.method'", "\"rk4\""}},
+    {"bad integrator",
+     "method = \"dopri45\"",
+     "method = \"euler\"",
+     {"'integrator.method'", "\"rk4\""}},
     {"tolerance range", "rel_tol = 1e-9", "rel_tol = 0.0", {"'integrator.rel_tol'", "[1e-15, 1]"}},
     {"negative end time", "end_time_s = 100.0", "end_time_s = -1.0", {"'run.end_time_s'"}},
-    {"output interval below rk4 step", "method = \"dopri45\"", "method = \"rk4\"\nstep_s = 0.05",
+    {"output interval below rk4 step",
+     "method = \"dopri45\"",
+     "method = \"rk4\"\nstep_s = 0.05",
      {"'run.output_interval_s'", ">= integrator.step_s"}},
     {"unknown table", "[run]", "[runn]\nend_time_s = 1.0\n[run]", {"unknown key 'runn'"}},
     {"syntax error", "mass_kg = 69321.0", "mass_kg = = 3", {"TOML syntax error"}},
@@ -89,7 +117,8 @@ const BadCase kCases[] = {
 INSTANTIATE_TEST_SUITE_P(Table, ScenarioErrors, ::testing::ValuesIn(kCases),
                          [](const auto& test_info) {
                            std::string n = test_info.param.label;
-                           for (char& ch : n) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+                           for (char& ch : n)
+                             ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
                            return n;
                          });
 

@@ -22,7 +22,8 @@ TEST(KaneAssembly, BlockAwareMassMatrixEqualsDenseProducts) {
     system::evaluate(model, 0.0, q, u, ws);
     Mat<12, 12> dense;
     assemble_mass_matrix_dense<12, 3>(ws.kin, ws.inertia, dense);
-    EXPECT_LT((ws.kane.mass_matrix - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
+    EXPECT_LT((ws.kane.mass_matrix - dense).cwiseAbs().maxCoeff(),
+              1e-12 * dense.cwiseAbs().maxCoeff());
   }
 }
 
@@ -39,8 +40,9 @@ TEST(KaneAssembly, ActiveSpeedsCoverEveryNonZeroColumn) {
     const auto& b = ws.kin[k];
     EXPECT_EQ(b.active_count, expected_counts[k]);
     for (int j = 0; j < 12; ++j) {
-      const bool active = std::find(b.active_speeds.begin(), b.active_speeds.begin() + b.active_count, j) !=
-                          b.active_speeds.begin() + b.active_count;
+      const bool active =
+          std::find(b.active_speeds.begin(), b.active_speeds.begin() + b.active_count, j) !=
+          b.active_speeds.begin() + b.active_count;
       if (!active) {
         EXPECT_EQ(b.Omega_B.col(j).norm(), 0.0) << "body " << k << " col " << j;
         EXPECT_EQ(b.cg.V_N.col(j).norm(), 0.0) << "body " << k << " col " << j;

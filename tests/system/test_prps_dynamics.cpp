@@ -115,7 +115,8 @@ TEST(PrpsDynamics, AngularMomentumAboutTheSystemCgIsConserved) {
     worst = std::max(worst, (m.angular_about_cm_N - h0).norm() / h0.norm());
     // Linear momentum changes only by the weight (all mass is weighed in vacuum).
     const double weight = (model.params().payload.mass_kg + model.params().riser.mass_kg +
-                           model.params().parachute.mass_kg) * model.params().environment.gravity_m_per_s2;
+                           model.params().parachute.mass_kg) *
+                          model.params().environment.gravity_m_per_s2;
     EXPECT_LT((m.linear_N - p0 - Vec3(-weight * t, 0, 0)).norm(), 1e-6 * p0.norm());
     return true;
   };
@@ -153,7 +154,8 @@ TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
       {"slack", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, -1, true}};
   const auto r = sim::integrate(rhs, 0.0, y0, 1.0, s, events);
   ASSERT_EQ(r.reason, sim::StopReason::kTerminalEvent) << r.message;
-  const double quarter = 0.5 * std::numbers::pi * std::sqrt(reduced_mass(p) / p.riser.stiffness_N_per_m);
+  const double quarter =
+      0.5 * std::numbers::pi * std::sqrt(reduced_mass(p) / p.riser.stiffness_N_per_m);
   EXPECT_NEAR(r.t, quarter, 1e-9 * quarter + 1e-12);
 }
 
@@ -202,7 +204,8 @@ TEST(PrpsDynamics, RigidRiserHoldsItsLengthAndReportsTheConstraintTension) {
   // Swinging bodies pull on the riser: the constraint tension is positive somewhere.
   const std::size_t ten = r.history.index("riser_tension");
   double max_tension = 0.0;
-  for (std::size_t i = 0; i < r.history.rows(); ++i) max_tension = std::max(max_tension, r.history.at(i, ten));
+  for (std::size_t i = 0; i < r.history.rows(); ++i)
+    max_tension = std::max(max_tension, r.history.at(i, ten));
   EXPECT_GT(max_tension, 0.0);
 }
 

@@ -10,7 +10,9 @@
 namespace prps::system {
 namespace {
 
-Vec3 vee(const Mat3& W) { return Vec3(W(2, 1), W(0, 2), W(1, 0)); }
+Vec3 vee(const Mat3& W) {
+  return Vec3(W(2, 1), W(0, 2), W(1, 0));
+}
 
 struct Snapshot {
   std::array<Vec3, kNb> r_N, v_N, w_B;

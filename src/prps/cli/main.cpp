@@ -1,6 +1,6 @@
 // The `prps` command: parse arguments, call the library, print. Nothing else lives here.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -120,16 +120,21 @@ int main(int argc, char** argv) {
   std::string scenario, out_dir = "results", state_file;
   bool no_wall_time = false;
   double t = 0.0;
-  CLI::App* run = app.add_subcommand("run", "Simulate a scenario; write history.csv and summary.json");
+  CLI::App* run =
+      app.add_subcommand("run", "Simulate a scenario; write history.csv and summary.json");
   run->add_option("scenario", scenario, "Scenario file (TOML, see docs/scenario.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("-o,--output", out_dir, "Output folder (created if missing)")->capture_default_str();
+  run->add_option("-o,--output", out_dir, "Output folder (created if missing)")
+      ->capture_default_str();
   run->add_flag("--no-wall-time", no_wall_time,
                 "Omit the wall time from summary.json, so reruns are byte-identical");
 
-  CLI::App* eom = app.add_subcommand("eom", "Evaluate the equations of motion at one state; print JSON");
-  eom->add_option("scenario", scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  CLI::App* eom =
+      app.add_subcommand("eom", "Evaluate the equations of motion at one state; print JSON");
+  eom->add_option("scenario", scenario, "Scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   eom->add_option("--state", state_file,
                   "State file {\"q\": {name: value}, \"u\": {name: value}} in SI units")
       ->required()
@@ -150,12 +155,15 @@ int main(int argc, char** argv) {
                     "Skip pitch_compare.png (tools/plot_compare.py with /usr/bin/python3)");
 
   CLI::App* check = app.add_subcommand("check", "Validate a scenario file and exit");
-  check->add_option("scenario", scenario, "Scenario file (TOML)")->required()->check(CLI::ExistingFile);
+  check->add_option("scenario", scenario, "Scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
 
   prps::cli::McArgs mc_args;
   CLI::App* mc = app.add_subcommand(
-      "mc", "Monte Carlo campaign: dispersed runs of a scenario on every core (docs/monte_carlo.md); "
-            "write runs.csv, statistics.json and plots");
+      "mc",
+      "Monte Carlo campaign: dispersed runs of a scenario on every core (docs/monte_carlo.md); "
+      "write runs.csv, statistics.json and plots");
   mc->add_option("campaign", mc_args.campaign, "Campaign file (TOML)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -2,9 +2,9 @@
 
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <string_view>
 #include <utility>
-#include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>

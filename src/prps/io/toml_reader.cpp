@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 
 namespace prps::io {
 
@@ -66,7 +66,9 @@ void TableReader::fail(std::string_view key, const std::string& what) const {
   throw ScenarioError(fmt::format("{}: key '{}': {}", location(node), key_path(key), what));
 }
 
-bool TableReader::has(std::string_view key) const { return table_->contains(key); }
+bool TableReader::has(std::string_view key) const {
+  return table_->contains(key);
+}
 
 const toml::node* TableReader::get(std::string_view key) {
   consumed_.insert(std::string(key));
@@ -111,8 +113,9 @@ std::optional<double> TableReader::optional_number(std::string_view key, std::st
   const toml::node* node = get(key);
   if (!node) return std::nullopt;
   const std::optional<double> v = as_number(*node);
-  if (!v) fail(key, fmt::format("expected {}{}, got {}", range.describe(), with_unit(unit),
-                                describe_node(*node)));
+  if (!v)
+    fail(key, fmt::format("expected {}{}, got {}", range.describe(), with_unit(unit),
+                          describe_node(*node)));
   if (!range.contains(*v)) {
     fail(key, fmt::format("expected {}{}, got {}", range.describe(), with_unit(unit), *v));
   }
@@ -147,10 +150,12 @@ long TableReader::integer_or(std::string_view key, long fallback, long min, long
   const toml::node* node = get(key);
   if (!node) return fallback;
   if (!node->is_integer()) {
-    fail(key, fmt::format("expected an integer in [{}, {}], got {}", min, max, describe_node(*node)));
+    fail(key,
+         fmt::format("expected an integer in [{}, {}], got {}", min, max, describe_node(*node)));
   }
   const long v = static_cast<long>(node->as_integer()->get());
-  if (v < min || v > max) fail(key, fmt::format("expected an integer in [{}, {}], got {}", min, max, v));
+  if (v < min || v > max)
+    fail(key, fmt::format("expected an integer in [{}, {}], got {}", min, max, v));
   return v;
 }
 
@@ -173,7 +178,8 @@ std::string TableReader::string_or(std::string_view key, std::string_view fallba
 std::string TableReader::choice_or(std::string_view key, std::string_view fallback,
                                    std::initializer_list<std::string_view> allowed) {
   std::string options;
-  for (std::string_view a : allowed) options += fmt::format("{}\"{}\"", options.empty() ? "" : ", ", a);
+  for (std::string_view a : allowed)
+    options += fmt::format("{}\"{}\"", options.empty() ? "" : ", ", a);
   const toml::node* node = table_->get(key);
   if (node && !node->is_string()) {
     fail(key, fmt::format("expected one of {}, got {}", options, describe_node(*node)));
@@ -188,13 +194,15 @@ std::string TableReader::choice_or(std::string_view key, std::string_view fallba
 Vec3 TableReader::vec3(std::string_view key, std::string_view unit) {
   const toml::node* node = get(key);
   if (!node) {
-    throw ScenarioError(fmt::format("{}: missing required key '{}': expected an array of 3 numbers{}{}",
-                                    location(nullptr), key_path(key), with_unit(unit), typo_hint(key)));
+    throw ScenarioError(
+        fmt::format("{}: missing required key '{}': expected an array of 3 numbers{}{}",
+                    location(nullptr), key_path(key), with_unit(unit), typo_hint(key)));
   }
   const toml::array* arr = node->as_array();
   if (!arr || arr->size() != 3) {
     fail(key, fmt::format("expected an array of 3 numbers{}, got {}", with_unit(unit),
-                          arr ? fmt::format("an array of {} elements", arr->size()) : describe_node(*node)));
+                          arr ? fmt::format("an array of {} elements", arr->size())
+                              : describe_node(*node)));
   }
   Vec3 v;
   for (int i = 0; i < 3; ++i) {
@@ -211,9 +219,9 @@ std::vector<double> TableReader::numbers(std::string_view key, std::string_view 
                                          std::size_t min_size, std::size_t max_size) {
   const toml::node* node = get(key);
   const std::string expected =
-      min_size == max_size ? fmt::format("an array of {} numbers{}", min_size, with_unit(unit))
-                           : fmt::format("an array of {} to {} numbers{}", min_size, max_size,
-                                         with_unit(unit));
+      min_size == max_size
+          ? fmt::format("an array of {} numbers{}", min_size, with_unit(unit))
+          : fmt::format("an array of {} to {} numbers{}", min_size, max_size, with_unit(unit));
   if (!node) {
     throw ScenarioError(fmt::format("{}: missing required key '{}': expected {}{}",
                                     location(nullptr), key_path(key), expected, typo_hint(key)));
@@ -274,7 +282,8 @@ Mat3 TableReader::inertia(std::string_view key) {
   const Eigen::SelfAdjointEigenSolver<Mat3> eig(m);
   if (!(eig.eigenvalues().minCoeff() > 0.0)) {
     fail(key, fmt::format("the inertia tensor is not positive definite (smallest principal moment "
-                          "{} kg*m^2)", eig.eigenvalues().minCoeff()));
+                          "{} kg*m^2)",
+                          eig.eigenvalues().minCoeff()));
   }
   // Principal moments of a rigid body obey the triangle inequality.
   const Vec3 e = eig.eigenvalues();
@@ -287,7 +296,8 @@ Mat3 TableReader::inertia(std::string_view key) {
 TableReader TableReader::table(std::string_view key) {
   const toml::node* node = get(key);
   if (!node) {
-    throw ScenarioError(fmt::format("{}: missing required table [{}]{}", file_, key_path(key), typo_hint(key)));
+    throw ScenarioError(
+        fmt::format("{}: missing required table [{}]{}", file_, key_path(key), typo_hint(key)));
   }
   if (!node->is_table()) fail(key, fmt::format("expected a table, got {}", describe_node(*node)));
   return TableReader(*node->as_table(), key_path(key), file_);
@@ -315,7 +325,8 @@ void TableReader::finish() const {
     }
     throw ScenarioError(fmt::format(
         "{}: unknown key '{}'{}", location(&node), key_path(name),
-        suggestion.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", key_path(suggestion))));
+        suggestion.empty() ? std::string()
+                           : fmt::format(" (did you mean '{}'?)", key_path(suggestion))));
   }
 }
 

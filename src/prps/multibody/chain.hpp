@@ -32,13 +32,14 @@ struct PointSpec {
 struct JointSpec {
   enum class Kind { kFree, kEuler };
   Kind kind = Kind::kEuler;
-  EulerSequence rotation;     // kFree: attitude sequence N -> body; kEuler: parent -> body
-  int angle_index = 0;        // first Euler angle in q
-  int rate_index = 0;         // kFree: first body rate (omega in body frame) in u; kEuler: first angle rate
-  int position_index = 0;     // kFree only: position of the CG in N, in q
-  int velocity_index = 0;     // kFree only: velocity of the CG in N, in u
-  int parent = -1;            // -1 for the root (kFree)
-  PointSpec attachment;       // kEuler: joint point on the parent, measured from the parent's origin
+  EulerSequence rotation;  // kFree: attitude sequence N -> body; kEuler: parent -> body
+  int angle_index = 0;     // first Euler angle in q
+  int rate_index =
+      0;  // kFree: first body rate (omega in body frame) in u; kEuler: first angle rate
+  int position_index = 0;  // kFree only: position of the CG in N, in q
+  int velocity_index = 0;  // kFree only: velocity of the CG in N, in u
+  int parent = -1;         // -1 for the root (kFree)
+  PointSpec attachment;    // kEuler: joint point on the parent, measured from the parent's origin
 };
 
 /// One body: its joint and where its CG lies relative to its origin (the root's origin is its CG;
@@ -51,8 +52,9 @@ struct BodySpec {
 /// Geometry that may change between evaluations (extension-free parts of the point offsets).
 template <int NB>
 struct ChainGeometry {
-  std::array<Vec3, NB> cg_offset_B{};          // CG from the body origin, body frame
-  std::array<Vec3, NB> attachment_offset_B{};  // inboard joint from the parent's origin, parent frame
+  std::array<Vec3, NB> cg_offset_B{};  // CG from the body origin, body frame
+  std::array<Vec3, NB>
+      attachment_offset_B{};  // inboard joint from the parent's origin, parent frame
 };
 
 /// Kinematics of one point: position, partial velocity matrix, velocity, remainder acceleration.
@@ -118,8 +120,8 @@ void carry_point(const BodyKinematics<NU>& body, const Mat<3, NU>& C_Omega_N, co
 
 /// Sorted union of the parent's active speeds and `extra` (indices < 0 ignored).
 template <int NU>
-void merge_active(const BodyKinematics<NU>* parent, std::initializer_list<std::pair<int, int>> ranges,
-                  BodyKinematics<NU>& b) {
+void merge_active(const BodyKinematics<NU>* parent,
+                  std::initializer_list<std::pair<int, int>> ranges, BodyKinematics<NU>& b) {
   std::array<bool, NU> used{};
   if (parent) {
     for (int i = 0; i < parent->active_count; ++i) used[parent->active_speeds[i]] = true;
@@ -151,7 +153,8 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, ChainGeometry<NB>& geomet
     const JointSpec& joint = topo.bodies[k].joint;
     BodyKinematics<NU>& b = out[k];
     if (joint.kind == JointSpec::Kind::kFree) {
-      // Root: attitude from its Euler sequence, body rates and CG velocity are speeds (Eqs. 11a, 19a).
+      // Root: attitude from its Euler sequence, body rates and CG velocity are speeds (Eqs. 11a,
+      // 19a).
       static constexpr std::array<double, 3> kNoRates{0.0, 0.0, 0.0};  // root rates are u, not qdot
       b.joint = evaluate_euler(joint.rotation, q.data() + joint.angle_index, kNoRates.data());
       b.C_N_B = b.joint.C_P_C;
@@ -169,8 +172,8 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, ChainGeometry<NB>& geomet
       // Jointed body: angular velocity and remainder acceleration through the joint (Eqs. 11, 14).
       const int p = joint.parent;
       const BodyKinematics<NU>& parent = out[p];
-      b.joint = evaluate_euler(joint.rotation, q.data() + joint.angle_index,
-                               u.data() + joint.rate_index);
+      b.joint =
+          evaluate_euler(joint.rotation, q.data() + joint.angle_index, u.data() + joint.rate_index);
       const Mat3 C_B_P = b.joint.C_P_C.transpose();
       b.C_N_B = parent.C_N_B * b.joint.C_P_C;
       b.Omega_B = C_B_P * parent.Omega_B;
@@ -178,12 +181,14 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, ChainGeometry<NB>& geomet
           b.joint.Gamma.leftCols(joint.rotation.count);
       const Vec3 w_parent_B = C_B_P * parent.w_NB_B;
       b.w_NB_B = w_parent_B + b.joint.w_rel_C;
-      b.alpha_r_B = C_B_P * parent.alpha_r_B + b.joint.gamma_dot_qdot + w_parent_B.cross(b.joint.w_rel_C);
+      b.alpha_r_B =
+          C_B_P * parent.alpha_r_B + b.joint.gamma_dot_qdot + w_parent_B.cross(b.joint.w_rel_C);
       // The joint point rides on the parent (Eqs. 15b, 15d).
       detail::carry_point(parent, C_Omega_N[p], w_N[p], alpha_r_N[p],
                           geometry.attachment_offset_B[k], joint.attachment, q, u, b.origin);
-      detail::merge_active<NU>(&parent, {{joint.rate_index, joint.rotation.count},
-                                         {joint.attachment.extension_index, 1}}, b);
+      detail::merge_active<NU>(
+          &parent,
+          {{joint.rate_index, joint.rotation.count}, {joint.attachment.extension_index, 1}}, b);
     }
     if (topo.bodies[k].cg.extension_index >= 0) {
       detail::merge_active<NU>(&b, {{topo.bodies[k].cg.extension_index, 1}}, b);

@@ -31,9 +31,9 @@ struct EulerTrig {
 /// C_P_C (child to parent), Gamma (omega_rel_C = Gamma * qdot, Eq. 9) and Gammadot * qdot.
 struct EulerJointState {
   Mat3 C_P_C;
-  Mat3 Gamma;            // only the first `count` columns are meaningful; the rest are zero
-  Vec3 w_rel_C;          // Gamma * qdot: angular velocity of child w.r.t. parent, child frame
-  Vec3 gamma_dot_qdot;   // Gammadot * qdot (Eqs. 14b, 14d)
+  Mat3 Gamma;           // only the first `count` columns are meaningful; the rest are zero
+  Vec3 w_rel_C;         // Gamma * qdot: angular velocity of child w.r.t. parent, child frame
+  Vec3 gamma_dot_qdot;  // Gammadot * qdot (Eqs. 14b, 14d)
   std::array<double, 3> sin_angle{}, cos_angle{};  // of each angle, for reuse by callers
 };
 
@@ -69,7 +69,8 @@ inline EulerJointState evaluate_euler(const EulerSequence& seq, const double* an
   }
   // Rotation: C_P_C = R_1 R_2 ... R_n.
   out.C_P_C.setIdentity();
-  for (int j = 0; j < seq.count; ++j) detail::rotate_columns(out.C_P_C, seq.axes[j], s[j], c[j], false);
+  for (int j = 0; j < seq.count; ++j)
+    detail::rotate_columns(out.C_P_C, seq.axes[j], s[j], c[j], false);
   // Gamma column j = (R_{j+1} ... R_n)^T e_j, built from the last axis backwards.
   out.Gamma.setZero();
   Mat3 tail_T = Mat3::Identity();  // (R_{j+1} ... R_n)^T

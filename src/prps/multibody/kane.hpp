@@ -18,10 +18,10 @@ namespace prps::multibody {
 
 /// Mass properties of one body at one instant, with their rates (the variable-mass terms).
 struct BodyInertia {
-  double mass_kg = 0.0;               // translational mass in [m] (may include apparent mass)
-  Mat3 inertia_B = Mat3::Zero();      // about the CG, body frame
-  Mat3 inertia_rate_B = Mat3::Zero(); // [Idot]
-  double mass_rate_kg_per_s = 0.0;    // [mdot]
+  double mass_kg = 0.0;                // translational mass in [m] (may include apparent mass)
+  Mat3 inertia_B = Mat3::Zero();       // about the CG, body frame
+  Mat3 inertia_rate_B = Mat3::Zero();  // [Idot]
+  double mass_rate_kg_per_s = 0.0;     // [mdot]
   Vec3 mass_rate_reference_velocity_N = Vec3::Zero();  // mdot acts on v - this (air-relative)
 };
 
@@ -114,8 +114,8 @@ Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
 /// The Kane pipeline of Eq. 3 given the kinematics, mass properties and loads of every body.
 template <int NU, int NB>
 Vec<NU> solve_kane(const std::array<BodyKinematics<NU>, NB>& kin,
-                   const std::array<BodyInertia, NB>& inertia, const std::array<BodyLoad, NB>& loads,
-                   KaneSystem<NU>& sys) {
+                   const std::array<BodyInertia, NB>& inertia,
+                   const std::array<BodyLoad, NB>& loads, KaneSystem<NU>& sys) {
   assemble_mass_matrix<NU, NB>(kin, inertia, sys.mass_matrix);
   assemble_rhs<NU, NB>(kin, inertia, loads, sys.rhs);
   return solve_udot<NU>(sys);

@@ -1,9 +1,9 @@
 #include "prps/sim/simulation.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string_view>
-#include <cmath>
 
 #include <fmt/format.h>
 
@@ -54,11 +54,14 @@ const char* to_string(Formulation formulation) {
 std::vector<Column> history_columns() {
   std::vector<Column> c;
   c.push_back({"t", "s"});
-  for (int i = 0; i < kNq; ++i) c.push_back({std::string(system::kQNames[i]), std::string(system::kQUnits[i])});
-  for (int i = 0; i < kNu; ++i) c.push_back({std::string(system::kUNames[i]), std::string(system::kUUnits[i])});
+  for (int i = 0; i < kNq; ++i)
+    c.push_back({std::string(system::kQNames[i]), std::string(system::kQUnits[i])});
+  for (int i = 0; i < kNu; ++i)
+    c.push_back({std::string(system::kUNames[i]), std::string(system::kUUnits[i])});
   // Positions in N of the CGs O1, O2, O3 and the joints J1, J2 (Eq. 15).
   for (const char* point : {"O1", "O2", "O3", "J1", "J2"}) {
-    for (const char* axis : {"x", "y", "z"}) c.push_back({fmt::format("r_N{}_N_{}", point, axis), "m"});
+    for (const char* axis : {"x", "y", "z"})
+      c.push_back({fmt::format("r_N{}_N_{}", point, axis), "m"});
   }
   c.push_back({"riser_length", "m"});
   c.push_back({"riser_tension", "N"});
@@ -184,8 +187,8 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     result.u_final = last_output_y.tail<kNu>();
   };
   try {
-    const IntegrationResult<kNy> r =
-        integrate(rhs, 0.0, y0, run.end_time_s, integrator, events, run.output_interval_s, observer);
+    const IntegrationResult<kNy> r = integrate(rhs, 0.0, y0, run.end_time_s, integrator, events,
+                                               run.output_interval_s, observer);
     result.t_final_s = r.t;
     result.q_final = r.y.head<kNq>();
     result.u_final = r.y.tail<kNu>();

@@ -349,7 +349,8 @@ void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wor
   multibody::evaluate_chain<kNu, kNb>(
       model.topology(), ws.geometry, q, u, ws.kin,
       [&](int k, const multibody::BodyKinematics<kNu>& body, Vec3& cg_offset_B) {
-        if (k == kParachute && model.canopy()) cg_offset_B = Vec3(update_canopy(model, body, ws), 0, 0);
+        if (k == kParachute && model.canopy())
+          cg_offset_B = Vec3(update_canopy(model, body, ws), 0, 0);
       });
   kinematic_equations(t, q, u, ws);
   update_mass_properties(model, q, u, ws);

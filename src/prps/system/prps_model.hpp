@@ -106,11 +106,11 @@ struct ModelInputs {
   double f_inf = 1.0;  // Eq. 33
   double f_inf_rate_per_s = 0.0;
   models::InflationStage stage = models::InflationStage::kFullOpen;
-  std::array<double, kNb> density_kg_per_m3{};      // at the payload and parachute CGs (MODEL.md 3)
-  std::array<Vec3, kNb> wind_N{};                   // wind velocity there (the riser has no aero)
+  std::array<double, kNb> density_kg_per_m3{};  // at the payload and parachute CGs (MODEL.md 3)
+  std::array<Vec3, kNb> wind_N{};               // wind velocity there (the riser has no aero)
   double density_gradient_parachute_kg_per_m4 = 0.0;  // drho/dh at O3 (with the canopy model)
-  double density_rate_parachute_kg_per_m3_s = 0.0;  // rho_dot = drho/dh hdot at O3
-  models::CanopyProperties canopy;                  // when the canopy model is on
+  double density_rate_parachute_kg_per_m3_s = 0.0;    // rho_dot = drho/dh hdot at O3
+  models::CanopyProperties canopy;                    // when the canopy model is on
   double cg_distance_rate_m_per_s = 0.0;  // Lcm_dot (neglected in the kinematics, MODEL.md 2)
   double wake_ratio = 1.0;                // Q_par / Q_inf (Eq. 31)
   models::AeroLoads aero_payload;

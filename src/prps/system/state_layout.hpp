@@ -41,17 +41,20 @@ inline constexpr std::array<std::string_view, kNq> kQNames{
     "theta_pay", "psi_pay", "phi_pay", "theta_riser", "psi_riser", "theta_par",
     "phi_par",   "psi_par", "x0",      "y0",          "z0",        "L_riser"};
 inline constexpr std::array<std::string_view, kNu> kUNames{
-    "p_pay",       "q_pay",       "r_pay", "theta_riser_dot", "psi_riser_dot", "theta_par_dot",
-    "phi_par_dot", "psi_par_dot", "vx0",   "vy0",             "vz0",           "L_riser_dot"};
+    "p_pay",         "q_pay",         "r_pay",       "theta_riser_dot",
+    "psi_riser_dot", "theta_par_dot", "phi_par_dot", "psi_par_dot",
+    "vx0",           "vy0",           "vz0",         "L_riser_dot"};
 /// Units of q and u in SI (angles in rad, lengths in m).
 inline constexpr std::array<std::string_view, kNq> kQUnits{"rad", "rad", "rad", "rad", "rad", "rad",
                                                            "rad", "rad", "m",   "m",   "m",   "m"};
-inline constexpr std::array<std::string_view, kNu> kUUnits{
-    "rad/s", "rad/s", "rad/s", "rad/s", "rad/s", "rad/s",
-    "rad/s", "rad/s", "m/s",   "m/s",   "m/s",   "m/s"};
+inline constexpr std::array<std::string_view, kNu> kUUnits{"rad/s", "rad/s", "rad/s", "rad/s",
+                                                           "rad/s", "rad/s", "rad/s", "rad/s",
+                                                           "m/s",   "m/s",   "m/s",   "m/s"};
 inline constexpr std::array<std::string_view, kNb> kBodyNames{"payload", "riser", "parachute"};
 
 /// True for the coordinates that are angles (converted to degrees at the io boundary).
-constexpr bool is_angle(int i) { return i < kX0; }
+constexpr bool is_angle(int i) {
+  return i < kX0;
+}
 
 }  // namespace prps::system
