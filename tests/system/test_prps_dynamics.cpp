@@ -249,3 +249,36 @@ TEST(PrpsDynamics, RunIntoTheEulerSingularityStopsWithItsStatus) {
 
 }  // namespace
 }  // namespace prps::system
+
+namespace prps::system {
+namespace {
+
+// The parachute's Y-X-Z joint angles fail at phi_par = +-90 deg (Gamma_3 loses rank): a run
+// swinging into it stops there with its status, time, quantity and stage.
+TEST(PrpsDynamics, RunIntoTheParachuteJointSingularityStopsWithItsStatus) {
+  io::Scenario sc = vacuum_check();
+  sc.q0[kPhiPar] = 85.0 * kDegToRad;  // at 80 deg and 200 deg/s it swings back before 90 deg
+  sc.u0[kPhiPar] = 500.0 * kDegToRad;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_EQ(r.status, sim::RunStatus::kSingularity) << r.message;
+  EXPECT_NE(r.message.find("parachute joint singularity"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("phi_par"), std::string::npos);
+  EXPECT_NE(r.message.find("[stage: fully open]"), std::string::npos) << r.message;
+  EXPECT_NEAR(std::abs(std::cos(r.q_final[kPhiPar])), 1e-3, 1e-9);
+  EXPECT_GT(r.history.rows(), 0u);
+}
+
+TEST(PrpsDynamics, WallClockBudgetStopsTheRun) {
+  io::Scenario sc = vacuum_check();
+  sc.run.wall_time_limit_s = 1e-12;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_EQ(r.status, sim::RunStatus::kWallTimeBudget) << r.message;
+  EXPECT_STREQ(sim::to_string(r.status), "wall_time_budget");
+  EXPECT_NE(r.message.find("wall-clock budget"), std::string::npos) << r.message;
+  EXPECT_GE(r.history.rows(), 1u);
+}
+
+}  // namespace
+}  // namespace prps::system

@@ -24,6 +24,7 @@ enum ExitCode : int {
   kDiverged = 3,
   kSingularity = 4,
   kStepBudget = 5,
+  kWallTimeBudget = 6,
 };
 
 int exit_code(prps::sim::RunStatus s) {
@@ -37,6 +38,8 @@ int exit_code(prps::sim::RunStatus s) {
       return kSingularity;
     case prps::sim::RunStatus::kStepBudget:
       return kStepBudget;
+    case prps::sim::RunStatus::kWallTimeBudget:
+      return kWallTimeBudget;
   }
   return kInternalError;
 }

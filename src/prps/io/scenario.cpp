@@ -300,6 +300,9 @@ void read_run(TableReader t, sim::RunSettings& r, const sim::IntegratorSettings&
   if (t.has("separation_time_s")) {
     r.separation_time_s = t.number("separation_time_s", "s", Range::positive());
   }
+  if (t.has("wall_time_limit_s")) {
+    r.wall_time_limit_s = t.number("wall_time_limit_s", "s", Range::positive());
+  }
   if (integrator.method == sim::Method::kRk4 && r.output_interval_s < integrator.step_s) {
     t.fail(
         "output_interval_s",

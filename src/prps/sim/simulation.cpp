@@ -13,9 +13,18 @@ namespace prps::sim {
 
 namespace {
 
-// Terminal event at the payload attitude singularity band (see simulate).
+// Terminal events at the singularity bands of the Euler angles (see simulate): the payload's
+// Y-Z-X attitude at psi_pay = +-90 deg (Eq. 4) and the parachute's Y-X-Z joint at phi_par = +-90
+// deg (Eq. 6, where Gamma_3 of Eq. 10 loses rank and the mass matrix becomes singular).
 constexpr std::string_view kSingularityEvent = "payload_attitude_singularity";
-constexpr double kSingularityCos = 1e-3;  // |cos psi_pay| below this: within 0.057 deg of 90 deg
+constexpr std::string_view kParachuteSingularityEvent = "parachute_joint_singularity";
+constexpr double kSingularityCos = 1e-3;  // |cos| below this: within 0.057 deg of 90 deg
+
+// The inflation stage at time t, for failure messages ("fully open" without a schedule).
+std::string stage_at(const system::PrpsModel& model, double t) {
+  if (!model.inflation()) return "fully open";
+  return models::to_string(model.inflation()->evaluate(t).stage);
+}
 
 }  // namespace
 
@@ -37,6 +46,8 @@ const char* to_string(RunStatus status) {
       return "singularity";
     case RunStatus::kStepBudget:
       return "step_budget";
+    case RunStatus::kWallTimeBudget:
+      return "wall_time_budget";
   }
   return "unknown";
 }
@@ -155,6 +166,7 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
   // The last output row's state, for a run that ends in an exception (with or without history).
   double last_output_t = 0.0;
   YVec last_output_y = YVec::Zero();
+  bool wall_time_exceeded = false;
   auto observer = [&](double t, const YVec& y) {
     const system::Workspace& ws_output = outputs.output(model, t, y);
     if (run.record_history) {
@@ -164,6 +176,12 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     accumulate_metrics(model, t, y, ws_output, result.metrics);
     last_output_t = t;
     last_output_y = y;
+    if (run.wall_time_limit_s &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+            *run.wall_time_limit_s) {
+      wall_time_exceeded = true;
+      return false;
+    }
     return true;
   };
   YVec y0;
@@ -177,6 +195,11 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
   events.push_back({std::string(kSingularityEvent),
                     [](double, const YVec& y) {
                       return std::abs(std::cos(y[system::kPsiPay])) - kSingularityCos;
+                    },
+                    -1, true});
+  events.push_back({std::string(kParachuteSingularityEvent),
+                    [](double, const YVec& y) {
+                      return std::abs(std::cos(y[system::kPhiPar])) - kSingularityCos;
                     },
                     -1, true});
 
@@ -199,8 +222,14 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     result.message = r.message;
     switch (r.reason) {
       case StopReason::kEndTime:
-      case StopReason::kObserverStop:
         result.status = RunStatus::kCompleted;
+        break;
+      case StopReason::kObserverStop:
+        result.status = wall_time_exceeded ? RunStatus::kWallTimeBudget : RunStatus::kCompleted;
+        if (wall_time_exceeded) {
+          result.message = fmt::format("wall-clock budget of {} s used up at t = {:.6f} s",
+                                       *run.wall_time_limit_s, r.t);
+        }
         break;
       case StopReason::kTerminalEvent:
         if (!r.events.empty() && r.events.back().name == kSingularityEvent) {
@@ -209,6 +238,12 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
               "payload attitude singularity at t = {:.6f} s: psi_pay = {:.3f} deg reached the "
               "band |cos psi_pay| < {} around +-90 deg where the Y-Z-X Euler angles (Eq. 4) fail",
               r.t, r.y[system::kPsiPay] * kRadToDeg, kSingularityCos);
+        } else if (!r.events.empty() && r.events.back().name == kParachuteSingularityEvent) {
+          result.status = RunStatus::kSingularity;
+          result.message = fmt::format(
+              "parachute joint singularity at t = {:.6f} s: phi_par = {:.3f} deg reached the band "
+              "|cos phi_par| < {} around +-90 deg where the Y-X-Z joint angles (Eq. 6) fail",
+              r.t, r.y[system::kPhiPar] * kRadToDeg, kSingularityCos);
         } else if (!r.events.empty() && r.events.back().name == "separation") {
           result.status = RunStatus::kCompleted;
           result.message = fmt::format("separation at t = {:.6f} s", r.t);
@@ -238,6 +273,10 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     result.message =
         fmt::format("a model left its domain after t = {:.6f} s: {}", last_output_t, e.what());
     keep_last_output();
+  }
+  // Every failure names its time and quantity above; add the stage of the descent it happened in.
+  if (result.status != RunStatus::kCompleted && result.status != RunStatus::kGround) {
+    result.message += fmt::format(" [stage: {}]", stage_at(model, result.t_final_s));
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -28,10 +28,13 @@ struct RunSettings {
   /// Store the output rows in RunResult::history; off, the rows still feed the metrics (Monte
   /// Carlo campaigns keep only the summary and skip the cost of the columns).
   bool record_history = true;
+  /// Stop with kWallTimeBudget once the run has used this much wall-clock time (checked at the
+  /// output times); unset: no limit. A safeguard for campaigns, not a deterministic stop.
+  std::optional<double> wall_time_limit_s = std::nullopt;
 };
 
 /// How a run ended. `completed` and `ground` are successes.
-enum class RunStatus { kCompleted, kGround, kDiverged, kSingularity, kStepBudget };
+enum class RunStatus { kCompleted, kGround, kDiverged, kSingularity, kStepBudget, kWallTimeBudget };
 const char* to_string(RunStatus status);
 
 struct RunEvent {
