@@ -115,7 +115,8 @@ fuzz-long: fuzz
 # clang-tidy (.clang-tidy) over src/ with the normal build's compile commands; any warning fails.
 TIDY_JOBS ?= 2
 tidy: configure
-	@files=$$(find src -name '*.cpp' | sort); \
+	@files=$$(find src -name '*.cpp' | sort | while read -r f; do \
+	  grep -qF "$$PWD/$$f\"" $(BUILD_DIR)/compile_commands.json && echo "$$f"; done); \
 	  printf '%s\n' $$files | xargs -P $(TIDY_JOBS) -n 4 clang-tidy -p $(BUILD_DIR) --quiet \
 	  --warnings-as-errors='*' 2>&1 | grep -v '^[0-9]* warnings generated' ; \
 	  exit $${PIPESTATUS[1]}

@@ -62,7 +62,7 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
 
 // tools/plot_compare.py next to the working folder or the installed tree (bin/../tools).
 std::filesystem::path plot_script(const char* argv0) {
-  const std::filesystem::path name = std::filesystem::path("tools") / "plot_compare.py";
+  std::filesystem::path name = std::filesystem::path("tools") / "plot_compare.py";
   if (std::filesystem::exists(name)) return name;
   std::error_code ec;
   const auto exe = std::filesystem::weakly_canonical(argv0, ec);
@@ -115,7 +115,9 @@ int eom_command(const std::string& scenario_file, const std::string& state_file,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_cli(int argc, char** argv) {
   CLI::App app{"prps: 12-DoF Parachute-Riser-Payload System simulator (matrix-form Kane)"};
   app.set_version_flag("--version", std::string(PRPS_VERSION));
   app.require_subcommand(1);
@@ -211,4 +213,18 @@ int main(int argc, char** argv) {
     return kInternalError;
   }
   return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Nothing escapes: argument-definition or MPI start-up failures are internal errors too.
+  try {
+    return run_cli(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "error: unknown exception\n";
+  }
+  return kInternalError;
 }

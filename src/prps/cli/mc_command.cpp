@@ -29,7 +29,7 @@ extern "C" void on_sigint(int) {
 
 // tools/plot_mc.py next to the working folder or the installed tree (bin/../tools).
 fs::path plot_script(const char* argv0) {
-  const fs::path name = fs::path("tools") / "plot_mc.py";
+  fs::path name = fs::path("tools") / "plot_mc.py";
   if (fs::exists(name)) return name;
   std::error_code ec;
   const auto exe = fs::weakly_canonical(argv0, ec);

@@ -184,7 +184,7 @@ std::string TableReader::choice_or(std::string_view key, std::string_view fallba
   if (node && !node->is_string()) {
     fail(key, fmt::format("expected one of {}, got {}", options, describe_node(*node)));
   }
-  const std::string v = string_or(key, fallback);
+  std::string v = string_or(key, fallback);
   if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
     fail(key, fmt::format("expected one of {}, got \"{}\"", options, v));
   }
@@ -286,7 +286,7 @@ Mat3 TableReader::inertia(std::string_view key) {
                           eig.eigenvalues().minCoeff()));
   }
   // Principal moments of a rigid body obey the triangle inequality.
-  const Vec3 e = eig.eigenvalues();
+  const Vec3& e = eig.eigenvalues();
   if (e[0] + e[1] < e[2] * (1 - 1e-12)) {
     fail(key, "the principal moments violate the triangle inequality (I1 + I2 >= I3)");
   }
