@@ -133,14 +133,18 @@ double reduced_mass(const PrpsParams& p) {
   return m1 * m3 / (m1 + m3);
 }
 
-TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
-  PrpsParams p = test::srb_params();
+// The straight SRB system at rest in vacuum with a massless undamped riser of `law`, integrated
+// tightly from riser length L0 + stretch with one event on L - L0.
+sim::IntegrationResult<kNy> riser_spring_run(models::RiserLaw law, double stretch_m,
+                                             sim::Event<kNy> event, double t_end_s, PrpsParams& p) {
+  p = test::srb_params();
   p.riser.mass_kg = 1e-6;
   p.riser.damping_N_s_per_m = 0.0;
+  p.riser.law = law;
   const PrpsModel model(p);
   QVec q;
   UVec u;
-  straight_state(p, p.riser.unstretched_length_m + 0.05, 0.0, q, u);
+  straight_state(p, p.riser.unstretched_length_m + stretch_m, 0.0, q, u);
   YVec y0;
   y0 << q, u;
   Workspace ws;
@@ -149,10 +153,15 @@ TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
   s.rel_tol = 1e-12;
   s.abs_tol = 1e-12;
   s.max_step_s = 1e-3;
-  const double L0 = p.riser.unstretched_length_m;
-  std::vector<sim::Event<kNy>> events{
-      {"slack", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, -1, true}};
-  const auto r = sim::integrate(rhs, 0.0, y0, 1.0, s, events);
+  return sim::integrate(rhs, 0.0, y0, t_end_s, s, {std::move(event)});
+}
+
+TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
+  PrpsParams p;
+  const double L0 = test::srb_params().riser.unstretched_length_m;
+  const auto r = riser_spring_run(
+      models::RiserLaw::kTensionOnly, 0.05,
+      {"slack", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, -1, true}, 1.0, p);
   ASSERT_EQ(r.reason, sim::StopReason::kTerminalEvent) << r.message;
   const double quarter =
       0.5 * std::numbers::pi * std::sqrt(reduced_mass(p) / p.riser.stiffness_N_per_m);
@@ -160,26 +169,12 @@ TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
 }
 
 TEST(PrpsDynamics, TwoWaySpringOscillatesAtItsNaturalFrequency) {
-  PrpsParams p = test::srb_params();
-  p.riser.mass_kg = 1e-6;
-  p.riser.damping_N_s_per_m = 0.0;
-  p.riser.law = models::RiserLaw::kLinearTwoWay;
-  const PrpsModel model(p);
-  QVec q;
-  UVec u;
-  straight_state(p, p.riser.unstretched_length_m - 0.03, 0.0, q, u);  // compressed: pushes
-  YVec y0;
-  y0 << q, u;
-  Workspace ws;
-  auto rhs = [&](double t, const YVec& y, YVec& dy) { derivatives(model, t, y, dy, ws); };
-  sim::IntegratorSettings s;
-  s.rel_tol = 1e-12;
-  s.abs_tol = 1e-12;
-  s.max_step_s = 1e-3;
-  const double L0 = p.riser.unstretched_length_m;
-  std::vector<sim::Event<kNy>> events{
-      {"rising", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, +1, false}};
-  const auto r = sim::integrate(rhs, 0.0, y0, 0.5, s, events);
+  PrpsParams p;
+  const double L0 = test::srb_params().riser.unstretched_length_m;
+  // Compressed by 3 cm: the two-way spring pushes.
+  const auto r = riser_spring_run(
+      models::RiserLaw::kLinearTwoWay, -0.03,
+      {"rising", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, +1, false}, 0.5, p);
   ASSERT_GE(r.events.size(), 3u);
   const double omega = std::sqrt(p.riser.stiffness_N_per_m / reduced_mass(p));
   const double period = 2.0 * std::numbers::pi / omega;
@@ -188,6 +183,10 @@ TEST(PrpsDynamics, TwoWaySpringOscillatesAtItsNaturalFrequency) {
   // The tension-only riser, compressed, stays slack: nothing happens.
   p.riser.law = models::RiserLaw::kTensionOnly;
   const PrpsModel slack(p);
+  QVec q;
+  UVec u;
+  straight_state(p, p.riser.unstretched_length_m - 0.03, 0.0, q, u);
+  Workspace ws;
   evaluate(slack, 0.0, q, u, ws);
   EXPECT_EQ(ws.riser_tension_N, 0.0);
 }
