@@ -114,11 +114,10 @@ void read_riser(TableReader t, models::RiserParams& r) {
   r.unstretched_length_m = t.number("unstretched_length_m", "m", Range::positive());
   r.stiffness_N_per_m = t.number("stiffness_N_per_m", "N/m", Range::positive());
   r.damping_N_s_per_m = t.number_or("damping_N_s_per_m", 0.0, "N*s/m", Range::non_negative());
-  const std::string law =
-      t.choice_or("law", "tension_only", {"tension_only", "linear_two_way", "rigid"});
-  r.law = law == "rigid"            ? models::RiserLaw::kRigid
-          : law == "linear_two_way" ? models::RiserLaw::kLinearTwoWay
-                                    : models::RiserLaw::kTensionOnly;
+  r.law = t.enum_or("law", models::RiserLaw::kTensionOnly,
+                    {{"tension_only", models::RiserLaw::kTensionOnly},
+                     {"linear_two_way", models::RiserLaw::kLinearTwoWay},
+                     {"rigid", models::RiserLaw::kRigid}});
   t.finish();
 }
 
@@ -132,10 +131,10 @@ void read_canopy(TableReader t, system::ParachuteParams& p) {
   c.line_length_m = t.number("line_length_m", "m", Range::positive());
   c.canopy_cm_distance_m = t.number("canopy_cm_distance_m", "m", Range::positive());
   c.nominal_radius_m = t.number("nominal_radius_m", "m", Range::positive());
-  const std::string scaling = t.choice_or("scaling", "linear", {"linear", "sqrt", "fixed"});
-  c.scaling = scaling == "sqrt"    ? models::CanopyScaling::kSqrt
-              : scaling == "fixed" ? models::CanopyScaling::kFixed
-                                   : models::CanopyScaling::kLinear;
+  c.scaling = t.enum_or("scaling", models::CanopyScaling::kLinear,
+                        {{"linear", models::CanopyScaling::kLinear},
+                         {"sqrt", models::CanopyScaling::kSqrt},
+                         {"fixed", models::CanopyScaling::kFixed}});
   c.apparent_mass = t.boolean_or("apparent_mass", true);
   c.apparent_inertia = t.boolean_or("apparent_inertia", true);
   c.literal_eq38b = t.boolean_or("literal_eq38b", false);
@@ -278,8 +277,8 @@ void read_initial(TableReader t, const models::RiserParams& riser, system::QVec&
 }
 
 void read_integrator(TableReader t, sim::IntegratorSettings& s) {
-  const std::string method = t.choice_or("method", "dopri45", {"rk4", "dopri45"});
-  s.method = method == "rk4" ? sim::Method::kRk4 : sim::Method::kDormandPrince45;
+  s.method = t.enum_or("method", sim::Method::kDormandPrince45,
+                       {{"rk4", sim::Method::kRk4}, {"dopri45", sim::Method::kDormandPrince45}});
   s.step_s = t.number_or("step_s", s.method == sim::Method::kRk4 ? 1e-3 : 0.0, "s",
                          s.method == sim::Method::kRk4 ? Range::positive() : Range::non_negative());
   s.rel_tol = t.number_or("rel_tol", 1e-9, "", Range::closed(1e-15, 1.0));

@@ -175,8 +175,8 @@ std::string TableReader::string_or(std::string_view key, std::string_view fallba
   return node->as_string()->get();
 }
 
-std::string TableReader::choice_or(std::string_view key, std::string_view fallback,
-                                   std::initializer_list<std::string_view> allowed) {
+std::size_t TableReader::choice_index(std::string_view key, std::string_view fallback,
+                                      const std::vector<std::string_view>& allowed) {
   std::string options;
   for (std::string_view a : allowed)
     options += fmt::format("{}\"{}\"", options.empty() ? "" : ", ", a);
@@ -184,11 +184,16 @@ std::string TableReader::choice_or(std::string_view key, std::string_view fallba
   if (node && !node->is_string()) {
     fail(key, fmt::format("expected one of {}, got {}", options, describe_node(*node)));
   }
-  std::string v = string_or(key, fallback);
-  if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
-    fail(key, fmt::format("expected one of {}, got \"{}\"", options, v));
-  }
-  return v;
+  const std::string v = string_or(key, fallback);
+  const auto it = std::find(allowed.begin(), allowed.end(), v);
+  if (it == allowed.end()) fail(key, fmt::format("expected one of {}, got \"{}\"", options, v));
+  return static_cast<std::size_t>(it - allowed.begin());
+}
+
+std::string TableReader::choice_or(std::string_view key, std::string_view fallback,
+                                   std::initializer_list<std::string_view> allowed) {
+  const std::vector<std::string_view> names(allowed);
+  return std::string(names[choice_index(key, fallback, names)]);
 }
 
 Vec3 TableReader::vec3(std::string_view key, std::string_view unit) {

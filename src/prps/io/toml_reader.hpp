@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -55,6 +56,19 @@ class TableReader {
   /// A string that must be one of `allowed`.
   std::string choice_or(std::string_view key, std::string_view fallback,
                         std::initializer_list<std::string_view> allowed);
+  /// A string that must be one of the names in `options`, returned as the value it names;
+  /// `fallback` (one of the values) when the key is absent. Messages as for choice_or.
+  template <class E>
+  E enum_or(std::string_view key, E fallback,
+            std::initializer_list<std::pair<std::string_view, E>> options) {
+    std::vector<std::string_view> names;
+    std::string_view fallback_name;
+    for (const auto& [name, value] : options) {
+      names.push_back(name);
+      if (value == fallback) fallback_name = name;
+    }
+    return (options.begin() + choice_index(key, fallback_name, names))->second;
+  }
   /// A 3-vector of numbers.
   Vec3 vec3(std::string_view key, std::string_view unit);
   Vec3 vec3_or(std::string_view key, const Vec3& fallback, std::string_view unit);
@@ -82,6 +96,9 @@ class TableReader {
   const toml::node* get(std::string_view key);
   std::string key_path(std::string_view key) const;
   std::string location(const toml::node* node) const;
+  /// Index in `allowed` of the string at `key` (`fallback` when absent); fails when not allowed.
+  std::size_t choice_index(std::string_view key, std::string_view fallback,
+                           const std::vector<std::string_view>& allowed);
   /// " (found 'x': did you mean 'y'?)" when the table holds a near miss of a missing key.
   std::string typo_hint(std::string_view missing) const;
 

@@ -330,26 +330,38 @@ class RunMonitor {
   double last_observed_t_ = std::numeric_limits<double>::quiet_NaN();
 };
 
+// The first derivative of a run into k1; false, with the run finished, when it is not finite.
+template <int N, class Rhs, class Monitor>
+bool start_derivative(Rhs& f, double t, const Vec<N>& y, Vec<N>& k1, Monitor& monitor,
+                      IntegrationResult<N>& result) {
+  f(t, y, k1);
+  if (!flag_nonfinite(k1, "derivative", t, result)) return true;
+  result.t = t;
+  result.y = y;
+  monitor.finish(t, y);
+  return false;
+}
+
+// True, with the stop reason filled in, once `attempted` steps reach settings.max_steps.
+template <int N>
+bool step_budget_spent(long attempted, const IntegratorSettings& s, double t,
+                       IntegrationResult<N>& result) {
+  if (attempted < s.max_steps) return false;
+  result.reason = StopReason::kMaxSteps;
+  result.message =
+      "max_steps = " + std::to_string(s.max_steps) + " reached at t = " + format_time(t) + " s";
+  return true;
+}
+
 // Classical RK4 at a fixed step, shortened to land exactly on grid points and t_end.
 template <int N, class Rhs, class Monitor>
 void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings& s,
              Monitor& monitor, IntegrationResult<N>& result) {
   Rk4Workspace<N> ws;
   Vec<N> k1, k_new, y_new;
-  f(t, y, k1);
-  if (flag_nonfinite(k1, "derivative", t, result)) {
-    result.t = t;
-    result.y = y;
-    monitor.finish(t, y);
-    return;
-  }
+  if (!start_derivative(f, t, y, k1, monitor, result)) return;
   while (t < t_end) {
-    if (result.steps >= s.max_steps) {
-      result.reason = StopReason::kMaxSteps;
-      result.message =
-          "max_steps = " + std::to_string(s.max_steps) + " reached at t = " + format_time(t) + " s";
-      break;
-    }
+    if (step_budget_spent(result.steps, s, t, result)) break;
     // Step, shortened to the next grid point or t_end when that is within (1 + 1e-8) h
     const double target = std::min(monitor.next_output_time(), t_end);
     double h = s.step_s;
@@ -393,13 +405,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
   constexpr double uround = std::numeric_limits<double>::epsilon();
   Dopri5Workspace<N> ws;
   Vec<N> k1;
-  f(t, y, k1);
-  if (flag_nonfinite(k1, "derivative", t, result)) {
-    result.t = t;
-    result.y = y;
-    monitor.finish(t, y);
-    return;
-  }
+  if (!start_derivative(f, t, y, k1, monitor, result)) return;
   // Initial step: given, or estimated from the first derivatives
   double h = s.step_s > 0.0 ? s.step_s
                             : dopri5_initial_step(f, t, y, k1, s.rel_tol, s.abs_tol, s.max_step_s,
@@ -408,12 +414,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
   Dopri5Controller controller;
   bool rejected_last = false;
   while (t < t_end) {
-    if (result.steps + result.rejected_steps >= s.max_steps) {
-      result.reason = StopReason::kMaxSteps;
-      result.message =
-          "max_steps = " + std::to_string(s.max_steps) + " reached at t = " + format_time(t) + " s";
-      break;
-    }
+    if (step_budget_spent(result.steps + result.rejected_steps, s, t, result)) break;
     if (h < s.min_step_s || 0.1 * h <= std::fabs(t) * uround) {
       result.reason = StopReason::kStepTooSmall;
       result.message = "step size " + format_time(h) +
