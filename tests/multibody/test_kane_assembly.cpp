@@ -27,26 +27,65 @@ TEST(KaneAssembly, BlockAwareMassMatrixEqualsDenseProducts) {
   }
 }
 
-TEST(KaneAssembly, ActiveSpeedsCoverEveryNonZeroColumn) {
+TEST(KaneAssembly, SpeedColumnsOfThePrpsChain) {
+  // Omega: the payload rates, then the riser's and the parachute's joint rates; V: every rotation
+  // above the body plus the riser extension (the translation columns are implicit).
+  const auto topo = system::make_prps_topology();
+  const int omega_counts[3] = {3, 5, 8}, v_counts[3] = {0, 6, 9};
+  for (int k = 0; k < 3; ++k) {
+    const SpeedColumns<12>& c = topo.plan.bodies[k].columns;
+    EXPECT_EQ(c.omega_count, omega_counts[k]) << "body " << k;
+    EXPECT_EQ(c.v_count, v_counts[k]) << "body " << k;
+    EXPECT_EQ(c.translation, system::kX0);
+    for (int a = 0; a < c.omega_count; ++a) EXPECT_EQ(c.omega[a], a);
+    for (int a = 0; a < c.v_count; ++a) {
+      EXPECT_EQ(c.v[a], a + 1 == c.v_count ? system::kLRiser : a) << "body " << k;
+    }
+  }
+}
+
+TEST(KaneAssembly, CompactColumnsAgreeWithTheRecursiveEquations) {
+  // Eqs. 12 and 20 built the paper's way, by carrying whole 3 x 12 matrices down the chain:
+  // Omega_k = C_k_p Omega_p + [Gamma_k], V of a point = V of the body origin - [rho]x Omega_N.
   std::mt19937 rng(8);
   const system::PrpsModel model(test::srb_params());
   system::Workspace ws;
-  system::QVec q;
-  system::UVec u;
-  test::random_state(rng, q, u);
-  system::evaluate(model, 0.0, q, u, ws);
-  const int expected_counts[3] = {6, 9, 12};
-  for (int k = 0; k < 3; ++k) {
-    const auto& b = ws.kin[k];
-    EXPECT_EQ(b.active_count, expected_counts[k]);
-    for (int j = 0; j < 12; ++j) {
-      const bool active =
-          std::find(b.active_speeds.begin(), b.active_speeds.begin() + b.active_count, j) !=
-          b.active_speeds.begin() + b.active_count;
-      if (!active) {
-        EXPECT_EQ(b.Omega_B.col(j).norm(), 0.0) << "body " << k << " col " << j;
-        EXPECT_EQ(b.cg.V_N.col(j).norm(), 0.0) << "body " << k << " col " << j;
+  for (int trial = 0; trial < 10; ++trial) {
+    system::QVec q;
+    system::UVec u;
+    test::random_state(rng, q, u);
+    system::evaluate(model, 0.0, q, u, ws);
+    const auto& kin = ws.kin;
+    std::array<Mat<3, 12>, 3> Omega, V_origin, V_cg;
+    Omega[0].setZero();
+    Omega[0].leftCols<3>().setIdentity();
+    V_cg[0].setZero();
+    V_cg[0].middleCols<3>(system::kX0).setIdentity();
+    V_origin[0] = V_cg[0];
+    for (int k = 1; k < 3; ++k) {
+      const auto& joint = model.topology().bodies[k].joint;
+      const Mat3 C_k_p = kin[k].joint.C_P_C.transpose();
+      Omega[k] = C_k_p * Omega[k - 1];
+      Omega[k].middleCols(joint.rate_index, joint.rotation.count) +=
+          kin[k].joint.Gamma.leftCols(joint.rotation.count);
+      const Mat<3, 12> Omega_parent_N = kin[k - 1].C_N_B * Omega[k - 1];
+      const Mat<3, 12> Omega_N = kin[k].C_N_B * Omega[k];
+      const Vec3 rho_origin = kin[k].origin.r_N - kin[k - 1].origin.r_N;
+      const Vec3 rho_cg = kin[k].cg.r_N - kin[k].origin.r_N;
+      const Vec3 x_B2_N = kin[1].C_N_B.col(0);
+      for (int j = 0; j < 12; ++j) {
+        V_origin[k].col(j) = V_origin[k - 1].col(j) + Omega_parent_N.col(j).cross(rho_origin);
       }
+      if (k == 2) V_origin[k].col(system::kLRiser) += x_B2_N;  // J2 = J1 + L X_B2 (Eq. 16)
+      for (int j = 0; j < 12; ++j) {
+        V_cg[k].col(j) = V_origin[k].col(j) + Omega_N.col(j).cross(rho_cg);
+      }
+      if (k == 1) V_cg[k].col(system::kLRiser) += 0.5 * x_B2_N;  // O2 = J1 + L/2 X_B2
+    }
+    for (int k = 0; k < 3; ++k) {
+      const double scale = 1.0 + V_cg[k].cwiseAbs().maxCoeff();
+      EXPECT_LT((dense_Omega_B(kin[k]) - Omega[k]).cwiseAbs().maxCoeff(), 1e-13) << "body " << k;
+      EXPECT_LT((dense_V_N(kin[k]) - V_cg[k]).cwiseAbs().maxCoeff(), 1e-12 * scale) << "body " << k;
     }
   }
 }

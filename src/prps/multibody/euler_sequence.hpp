@@ -52,25 +52,37 @@ inline void rotate_columns(Mat3& M, Axis axis, double s, double c, bool transpos
 
 }  // namespace detail
 
-/// Rotation, joint partial matrix and its rate term of `seq` at `angles` with rates `rates`.
+/// Sines and cosines of the first `count` angles, one sincos call each: glibc's sincos returns
+/// the same values as sin and cos and costs one call instead of two (10 vs ~17 ns measured).
+inline void sin_cos(int count, const double* angles, std::array<double, 3>& s,
+                    std::array<double, 3>& c) {
+  for (int j = 0; j < count; ++j) ::sincos(angles[j], &s[j], &c[j]);
+}
+
+/// Rotation only (C_P_C = R_1 R_2 ... R_n) and the angles' sines and cosines, into `out`; Gamma
+/// and the rate terms are left untouched. The free root needs no more: its rates are speeds.
+inline void evaluate_euler_rotation(const EulerSequence& seq, const double* angles,
+                                    EulerJointState& out) {
+  sin_cos(seq.count, angles, out.sin_angle, out.cos_angle);
+  out.C_P_C.setIdentity();
+  for (int j = 0; j < seq.count; ++j) {
+    detail::rotate_columns(out.C_P_C, seq.axes[j], out.sin_angle[j], out.cos_angle[j], false);
+  }
+}
+
+/// Rotation, joint partial matrix and its rate term of `seq` at `angles` with rates `rates`,
+/// written into `out` (no temporaries: the joint state is 30 doubles, copying it cost ~5 % of an
+/// evaluation).
 ///
 /// omega_rel_C = sum_j (R_{j+1} ... R_n)^T e_j qdot_j, so column j of Gamma is e_j carried through
 /// the rotations that follow it. Differentiating, Gammadot*qdot = sum_{j<i} (Gamma_j qdot_j) x
 /// (Gamma_i qdot_i): each axis is swept by the angular velocity of the rotations after it. This
 /// reproduces the printed Eqs. 14b and 14d term by term (checked in the tests).
-inline EulerJointState evaluate_euler(const EulerSequence& seq, const double* angles,
-                                      const double* rates) {
-  EulerJointState out;
-  std::array<double, 3>& s = out.sin_angle;
-  std::array<double, 3>& c = out.cos_angle;
-  for (int j = 0; j < seq.count; ++j) {
-    s[j] = std::sin(angles[j]);
-    c[j] = std::cos(angles[j]);
-  }
-  // Rotation: C_P_C = R_1 R_2 ... R_n.
-  out.C_P_C.setIdentity();
-  for (int j = 0; j < seq.count; ++j)
-    detail::rotate_columns(out.C_P_C, seq.axes[j], s[j], c[j], false);
+inline void evaluate_euler(const EulerSequence& seq, const double* angles, const double* rates,
+                           EulerJointState& out) {
+  evaluate_euler_rotation(seq, angles, out);
+  const std::array<double, 3>& s = out.sin_angle;
+  const std::array<double, 3>& c = out.cos_angle;
   // Gamma column j = (R_{j+1} ... R_n)^T e_j, built from the last axis backwards.
   out.Gamma.setZero();
   Mat3 tail_T = Mat3::Identity();  // (R_{j+1} ... R_n)^T
@@ -89,6 +101,13 @@ inline EulerJointState evaluate_euler(const EulerSequence& seq, const double* an
   for (int j = 0; j < seq.count; ++j) {
     for (int i = j + 1; i < seq.count; ++i) out.gamma_dot_qdot += wj[j].cross(wj[i]);
   }
+}
+
+/// evaluate_euler returning the state by value (tests, one-off uses).
+inline EulerJointState evaluate_euler(const EulerSequence& seq, const double* angles,
+                                      const double* rates) {
+  EulerJointState out;
+  evaluate_euler(seq, angles, rates, out);
   return out;
 }
 

@@ -38,33 +38,50 @@ struct KaneSystem {
   Vec<NU> rhs;
 };
 
+namespace detail {
+
+/// M(i, j) += x for the lower triangle, whichever order the indices come in.
+template <int NU>
+void add_lower(Mat<NU, NU>& M, int i, int j, double x) {
+  if (i >= j) {
+    M(i, j) += x;
+  } else {
+    M(j, i) += x;
+  }
+}
+
+}  // namespace detail
+
 /// Generalized mass matrix sum_k Omega_k^T I_k Omega_k + V_k^T m_k V_k (left side of Eq. 3).
 ///
-/// Block-aware: each body's non-zero columns (BodyKinematics::active_speeds) are gathered into a
-/// compact 6 x n matrix J = [Omega; V] and its weighted copy [I Omega; m V], only the lower
-/// triangle of J^T D J is summed, then mirrored. Same sums as the dense products to round-off, in
-/// a fixed order (deterministic); measured 3.5x faster than the dense Eigen products for the PRPS
-/// (206 vs 720 ns CPU, bench/bench_eom.cpp BM_MassMatrix*).
+/// Works on each body's compact columns (chain.hpp, SpeedColumns): the lower triangle of
+/// Omega^T (I Omega) and m V^T V over the non-zero columns, and the root's identity translation
+/// columns in closed form (m on the diagonal, m V in the cross terms), then mirrors. Same sums as
+/// the dense products (assemble_mass_matrix_dense) to round-off, in a fixed order
+/// (deterministic). Measured against the dense Eigen products: BM_MassMatrix* in
+/// bench/bench_eom.cpp.
 template <int NU, int NB>
 void assemble_mass_matrix(const std::array<BodyKinematics<NU>, NB>& kin,
                           const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
   M.setZero();
-  Mat<6, NU> J, DJ;
+  Mat<3, NU> I_Omega;
   for (int k = 0; k < NB; ++k) {
     const BodyKinematics<NU>& b = kin[k];
+    const SpeedColumns<NU>& c = b.columns;
     const Mat3& I = inertia[k].inertia_B;
     const double m = inertia[k].mass_kg;
-    for (int a = 0; a < b.active_count; ++a) {
-      const int i = b.active_speeds[a];
-      J.template block<3, 1>(0, a) = b.Omega_B.col(i);
-      J.template block<3, 1>(3, a) = b.cg.V_N.col(i);
-      DJ.template block<3, 1>(0, a) = I * b.Omega_B.col(i);
-      DJ.template block<3, 1>(3, a) = m * b.cg.V_N.col(i);
+    for (int a = 0; a < c.omega_count; ++a) I_Omega.col(a).noalias() = I * b.Omega_c_B.col(a);
+    for (int a = 0; a < c.omega_count; ++a) {
+      for (int e = 0; e <= a; ++e) {
+        detail::add_lower(M, c.omega[a], c.omega[e], b.Omega_c_B.col(a).dot(I_Omega.col(e)));
+      }
     }
-    for (int a = 0; a < b.active_count; ++a) {
-      const int i = b.active_speeds[a];
-      for (int c = 0; c <= a; ++c) M(i, b.active_speeds[c]) += J.col(a).dot(DJ.col(c));
+    for (int a = 0; a < c.v_count; ++a) {
+      const Vec3 mV = m * b.V_c_N.col(a);
+      for (int e = 0; e <= a; ++e) detail::add_lower(M, c.v[a], c.v[e], mV.dot(b.V_c_N.col(e)));
+      for (int i = 0; i < 3; ++i) detail::add_lower(M, c.translation + i, c.v[a], mV[i]);
     }
+    for (int i = 0; i < 3; ++i) M(c.translation + i, c.translation + i) += m;
   }
   for (int i = 0; i < NU; ++i) {
     for (int j = i + 1; j < NU; ++j) M(i, j) = M(j, i);
@@ -77,9 +94,11 @@ void assemble_mass_matrix_dense(const std::array<BodyKinematics<NU>, NB>& kin,
                                 const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
   M.setZero();
   for (int k = 0; k < NB; ++k) {
-    const Mat<3, NU> I_Omega = inertia[k].inertia_B * kin[k].Omega_B;
-    M.noalias() += kin[k].Omega_B.transpose() * I_Omega;
-    M.noalias() += inertia[k].mass_kg * (kin[k].cg.V_N.transpose() * kin[k].cg.V_N);
+    const Mat<3, NU> Omega = dense_Omega_B(kin[k]);
+    const Mat<3, NU> V = dense_V_N(kin[k]);
+    const Mat<3, NU> I_Omega = inertia[k].inertia_B * Omega;
+    M.noalias() += Omega.transpose() * I_Omega;
+    M.noalias() += inertia[k].mass_kg * (V.transpose() * V);
   }
 }
 
@@ -90,15 +109,18 @@ void assemble_rhs(const std::array<BodyKinematics<NU>, NB>& kin,
                   Vec<NU>& rhs) {
   rhs.setZero();
   for (int k = 0; k < NB; ++k) {
+    const BodyKinematics<NU>& b = kin[k];
+    const SpeedColumns<NU>& c = b.columns;
     const BodyInertia& in = inertia[k];
-    const Vec3& w = kin[k].w_NB_B;
-    const Vec3 moment = loads[k].moment_B - in.inertia_B * kin[k].alpha_r_B -
-                        in.inertia_rate_B * w - w.cross(in.inertia_B * w);
+    const Vec3& w = b.w_NB_B;
+    const Vec3 moment = loads[k].moment_B - in.inertia_B * b.alpha_r_B - in.inertia_rate_B * w -
+                        w.cross(in.inertia_B * w);
     const Vec3 force = loads[k].force_N -
-                       in.mass_rate_kg_per_s * (kin[k].cg.v_N - in.mass_rate_reference_velocity_N) -
-                       in.mass_kg * kin[k].cg.a_r_N;
-    rhs.noalias() += kin[k].Omega_B.transpose() * moment;
-    rhs.noalias() += kin[k].cg.V_N.transpose() * force;
+                       in.mass_rate_kg_per_s * (b.cg.v_N - in.mass_rate_reference_velocity_N) -
+                       in.mass_kg * b.cg.a_r_N;
+    for (int a = 0; a < c.omega_count; ++a) rhs[c.omega[a]] += b.Omega_c_B.col(a).dot(moment);
+    for (int a = 0; a < c.v_count; ++a) rhs[c.v[a]] += b.V_c_N.col(a).dot(force);
+    rhs.template segment<3>(c.translation) += force;
   }
 }
 

@@ -16,11 +16,11 @@ using multibody::BodySpec;
 using multibody::JointSpec;
 
 multibody::ChainTopology<kNu, kNb> make_prps_topology() {
-  multibody::ChainTopology<kNu, kNb> topo;
+  std::array<BodySpec, kNb> bodies;
 
   // Payload: free body, attitude N -> B1 by Y (theta), Z (psi), X (phi) (Eq. 4); rates in B1,
   // CG velocity in N (Eq. 8).
-  BodySpec& payload = topo.bodies[kPayload];
+  BodySpec& payload = bodies[kPayload];
   payload.joint.kind = JointSpec::Kind::kFree;
   payload.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 3};
   payload.joint.angle_index = kThetaPay;
@@ -29,7 +29,7 @@ multibody::ChainTopology<kNu, kNb> make_prps_topology() {
   payload.joint.velocity_index = kX0;
 
   // Riser: universal joint at J1, B1 -> B2 by Y then Z (Eq. 5); its CG at L/2 along X_B2 (Eq. 16).
-  BodySpec& riser = topo.bodies[kRiser];
+  BodySpec& riser = bodies[kRiser];
   riser.joint.kind = JointSpec::Kind::kEuler;
   riser.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 2};
   riser.joint.angle_index = kThetaRiser;
@@ -39,14 +39,14 @@ multibody::ChainTopology<kNu, kNb> make_prps_topology() {
 
   // Parachute: spherical joint at J2 = J1 + L X_B2, B2 -> B3 by Y, X, Z (Eq. 6); CG at Lcm along
   // X_B3 (Eq. 17, geometry set per evaluation).
-  BodySpec& parachute = topo.bodies[kParachute];
+  BodySpec& parachute = bodies[kParachute];
   parachute.joint.kind = JointSpec::Kind::kEuler;
   parachute.joint.rotation = {{Axis::kY, Axis::kX, Axis::kZ}, 3};
   parachute.joint.angle_index = kThetaPar;
   parachute.joint.rate_index = kThetaPar;
   parachute.joint.parent = kRiser;
   parachute.joint.attachment = {kLRiser, Vec3::UnitX(), 1.0};
-  return topo;
+  return multibody::make_chain<kNu, kNb>(bodies);
 }
 
 namespace {
