@@ -68,7 +68,7 @@ void mass_matrix_bench(benchmark::State& state) {
   Mat<system::kNu, system::kNu> M;
   for (auto _ : state) {
     if constexpr (kBlockAware) {
-      multibody::assemble_mass_matrix<system::kNu, system::kNb>(ws.kin, ws.inertia, M);
+      multibody::assemble_mass_matrix<system::kPrpsTopology>(ws.kin, ws.inertia, M);
     } else {
       multibody::assemble_mass_matrix_dense<system::kNu, system::kNb>(ws.kin, ws.inertia, M);
     }

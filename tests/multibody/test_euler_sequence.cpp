@@ -10,14 +10,14 @@ namespace {
 
 constexpr double kTol = 1e-14;
 
-const EulerSequence kPayloadSeq{{Axis::kY, Axis::kZ, Axis::kX}, 3};
-const EulerSequence kRiserSeq{{Axis::kY, Axis::kZ, Axis::kX}, 2};
-const EulerSequence kParachuteSeq{{Axis::kY, Axis::kX, Axis::kZ}, 3};
+constexpr EulerSequence kPayloadSeq{{Axis::kY, Axis::kZ, Axis::kX}, 3};
+constexpr EulerSequence kRiserSeq{{Axis::kY, Axis::kZ, Axis::kX}, 2};
+constexpr EulerSequence kParachuteSeq{{Axis::kY, Axis::kX, Axis::kZ}, 3};
 
 TEST(EulerSequence, PayloadRotationMatchesEq4) {
   const double t = 0.3, p = -0.4, f = 0.7;  // theta, psi, phi
   const double a[3] = {t, p, f}, r[3] = {0, 0, 0};
-  const Mat3 C = evaluate_euler(kPayloadSeq, a, r).C_P_C;
+  const Mat3 C = evaluate_euler<kPayloadSeq>(a, r).C_P_C;
   using std::cos, std::sin;
   Mat3 eq4;
   eq4 << cos(t) * cos(p), -cos(t) * sin(p) * cos(f) + sin(t) * sin(f),
@@ -30,7 +30,7 @@ TEST(EulerSequence, PayloadRotationMatchesEq4) {
 TEST(EulerSequence, RiserRotationMatchesEq5AndGammaEq10) {
   const double t = -0.6, p = 0.25;
   const double a[2] = {t, p}, r[2] = {0.9, -1.3};
-  const EulerJointState s = evaluate_euler(kRiserSeq, a, r);
+  const EulerJointState s = evaluate_euler<kRiserSeq>(a, r);
   using std::cos, std::sin;
   Mat3 eq5;
   eq5 << cos(t) * cos(p), -cos(t) * sin(p), sin(t), sin(p), cos(p), 0, -sin(t) * cos(p),
@@ -49,7 +49,7 @@ TEST(EulerSequence, RiserRotationMatchesEq5AndGammaEq10) {
 TEST(EulerSequence, ParachuteRotationMatchesEq6AndGammaEq10) {
   const double t = 0.45, f = -0.35, p = 1.1;  // theta, phi, psi
   const double a[3] = {t, f, p}, r[3] = {0.7, -0.2, 1.6};
-  const EulerJointState s = evaluate_euler(kParachuteSeq, a, r);
+  const EulerJointState s = evaluate_euler<kParachuteSeq>(a, r);
   using std::cos, std::sin;
   Mat3 eq6;
   eq6 << sin(t) * sin(f) * sin(p) + cos(t) * cos(p), sin(t) * sin(f) * cos(p) - cos(t) * sin(p),
@@ -77,14 +77,17 @@ TEST(EulerSequence, GammaGivesAngularVelocityOfRotationByFiniteDifference) {
     ap[i] = a[i] + h * r[i];
     am[i] = a[i] - h * r[i];
   }
-  for (const EulerSequence& seq : {kPayloadSeq, kParachuteSeq, kRiserSeq}) {
-    const EulerJointState s = evaluate_euler(seq, a, r);
-    const Mat3 dC = (evaluate_euler(seq, ap, r).C_P_C - evaluate_euler(seq, am, r).C_P_C) / (2 * h);
+  const auto check = [&]<EulerSequence Seq>() {
+    const EulerJointState s = evaluate_euler<Seq>(a, r);
+    const Mat3 dC = (evaluate_euler<Seq>(ap, r).C_P_C - evaluate_euler<Seq>(am, r).C_P_C) / (2 * h);
     const Mat3 W = s.C_P_C.transpose() * dC;  // [omega]x
     const Vec3 w(W(2, 1), W(0, 2), W(1, 0));
     EXPECT_LT((w - s.w_rel_C).norm(), 1e-9);
     EXPECT_LT((W + W.transpose()).cwiseAbs().maxCoeff(), 1e-9);
-  }
+  };
+  check.template operator()<kPayloadSeq>();
+  check.template operator()<kParachuteSeq>();
+  check.template operator()<kRiserSeq>();
 }
 
 }  // namespace

@@ -30,7 +30,7 @@ TEST(KaneAssembly, BlockAwareMassMatrixEqualsDenseProducts) {
 TEST(KaneAssembly, SpeedColumnsOfThePrpsChain) {
   // Omega: the payload rates, then the riser's and the parachute's joint rates; V: every rotation
   // above the body plus the riser extension (the translation columns are implicit).
-  const auto topo = system::make_prps_topology();
+  const auto& topo = system::kPrpsTopology;
   const int omega_counts[3] = {3, 5, 8}, v_counts[3] = {0, 6, 9};
   for (int k = 0; k < 3; ++k) {
     const SpeedColumns<12>& c = topo.plan.bodies[k].columns;

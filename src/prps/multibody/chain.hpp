@@ -11,31 +11,40 @@
 // Omega and V are kept compact: only the columns of the speeds a body depends on are stored
 // (SpeedColumns), because most columns are zero (the PRPS payload's Omega has 3 of 12, the
 // riser's 5) and the root's translation columns of V are the identity for every body. Which
-// columns those are depends on the topology alone, so make_chain works it out once (ChainPlan).
+// columns those are depends on the topology alone, so make_chain works them out once (ChainPlan).
 // Each column is built directly instead of by carrying whole 3 x n_u matrices down the chain:
 // a rotation speed j turns everything outboard of its joint about the joint point p_j with the
 // axis h_j (in N, the same for every body it moves), so Omega_B col j = C_B_N h_j and
 // V col j = h_j x (r - p_j); an extension speed moves outboard points along its axis. This gives
-// the same matrices as the recursive Eqs. 12 and 20 (tests compare them with finite differences)
-// for a third of the work (chain kinematics 7 700 -> ~2 500 instructions per PRPS evaluation).
+// the same matrices as the recursive Eqs. 12 and 20 (tests compare the two, and both with finite
+// differences).
+//
+// A topology is a compile-time constant (`constexpr auto kTopo = make_chain<NU, NB>(bodies)`)
+// and the evaluation is instantiated for it (evaluate_chain<kTopo>): every column index and joint
+// axis becomes a constant and every loop unrolls. A new topology (a parachute cluster) is a new
+// constant, not new code. Measured on the PRPS: 25 300 instructions per equations-of-motion
+// evaluation with runtime loops over dense 3 x 12 matrices, ~13 000 with runtime loops over the
+// compact columns, ~8 000 with the compile-time plan (docs/performance.md).
 //
 // Frames and names follow the monogram convention: C_N_B maps body components to N; Omega_B and
 // w_NB_B are in the body frame; positions, V, v and a_r of points are in N.
 #include <array>
 #include <stdexcept>
-#include <string>
+#include <type_traits>
+#include <utility>
 
+#include "prps/math/static_for.hpp"
 #include "prps/math/types.hpp"
 #include "prps/multibody/euler_sequence.hpp"
 
 namespace prps::multibody {
 
 /// A point fixed in a body, optionally sliding along a body axis with an extension coordinate:
-/// rho_B = offset_B + extension_scale * q[extension_index] * extension_axis_B.
-/// With an extension, rho_B's rate is extension_scale * u[extension_index] * extension_axis_B.
+/// rho_B = offset_B + extension_scale * q[extension_index] * e_(extension_axis).
+/// With an extension, rho_B's rate is extension_scale * u[extension_index] * e_(extension_axis).
 struct PointSpec {
   int extension_index = -1;  // index into q and u of the extension coordinate, -1 for none
-  Vec3 extension_axis_B = Vec3::UnitX();
+  Axis extension_axis = Axis::kX;
   double extension_scale = 0.0;
 };
 
@@ -75,10 +84,10 @@ struct PointKinematics {
   Vec3 a_r_N = Vec3::Zero();
 };
 
-/// The speeds a body's Omega and V depend on. Column a of the compact Omega is column omega[a]
-/// of Omega (Eq. 12); column a of the compact V is column v[a] of V (Eq. 20); besides those, V has
-/// the identity in the root's three translation columns (translation .. translation + 2), which
-/// is left implicit. Every other column is zero.
+/// The speeds a body's Omega and V depend on, in ascending order. Column a of the compact Omega
+/// is column omega[a] of Omega (Eq. 12); column a of the compact V is column v[a] of V (Eq. 20);
+/// besides those, V has the identity in the root's three translation columns (translation ..
+/// translation + 2), which is left implicit. Every other column is zero.
 template <int NU>
 struct SpeedColumns {
   std::array<int, NU> omega{};
@@ -124,17 +133,19 @@ Mat<3, NU> dense_V_N(const BodyKinematics<NU>& b) {
 /// is built.
 template <int NU, int NB>
 struct ChainPlan {
-  /// A contribution of an extension speed to a body's V: scale * C_N_frame * axis.
+  /// A contribution of an extension speed to a body's V: scale * C_N_frame * e_axis.
   struct ExtensionTerm {
     int slot = 0;        // column of the compact V
     int frame_body = 0;  // body whose frame holds the axis
-    Vec3 axis = Vec3::UnitX();
+    Axis axis = Axis::kX;
     double scale = 0.0;
   };
+  /// Sources of a compact Omega column.
+  static constexpr int kInherited = -1;  // an ancestor's speed: C_B_N h_j
+  static constexpr int kRootRate = -2;   // the root's own rate: a unit vector
   struct Body {
     SpeedColumns<NU> columns;
-    // Compact Omega column a: own joint's Gamma column (>= 0), the root's own rate (-2: unit
-    // vector), or inherited from an ancestor's joint (-1: C_B_N h_j).
+    // Compact Omega column a: own joint's Gamma column (>= 0), kRootRate or kInherited.
     std::array<int, NU> omega_source{};
     // Compact V column a: the body whose origin the rotation speed pivots about, or -1 for an
     // extension column (built from `extension` terms).
@@ -142,23 +153,24 @@ struct ChainPlan {
     std::array<ExtensionTerm, NB + 1> extension{};
     int extension_count = 0;
   };
-  std::array<Body, NB> bodies;
+  std::array<Body, NB> bodies{};
   std::array<int, NU> speed_owner{};  // body whose joint owns each rotation speed, -1 otherwise
 };
 
-/// A static tree topology: n_u speeds, NB bodies, and the plan derived from them (make_chain).
+/// A topology: n_u speeds, NB bodies, and the plan derived from them (make_chain).
 template <int NU, int NB>
 struct ChainTopology {
-  std::array<BodySpec, NB> bodies;
-  ChainPlan<NU, NB> plan;
-  bool planned = false;
+  static constexpr int kNu = NU;
+  static constexpr int kNb = NB;
+  std::array<BodySpec, NB> bodies{};
+  ChainPlan<NU, NB> plan{};
 };
 
 namespace detail {
 
 template <int NU, int NB>
-void add_extension(typename ChainPlan<NU, NB>::Body& body, int speed, int frame_body,
-                   const PointSpec& spec) {
+constexpr void add_extension(typename ChainPlan<NU, NB>::Body& body, int speed, int frame_body,
+                             const PointSpec& spec) {
   SpeedColumns<NU>& c = body.columns;
   int slot = 0;
   while (slot < c.v_count && c.v[slot] != speed) ++slot;
@@ -167,28 +179,56 @@ void add_extension(typename ChainPlan<NU, NB>::Body& body, int speed, int frame_
     body.v_pivot_body[c.v_count] = -1;
     ++c.v_count;
   }
-  body.extension[body.extension_count++] = {slot, frame_body, spec.extension_axis_B,
+  body.extension[body.extension_count++] = {slot, frame_body, spec.extension_axis,
                                             spec.extension_scale};
+}
+
+/// Orders a body's compact columns by speed index (the slot data moves with them), so that the
+/// lower triangle of the mass matrix is M(column a, column e) for e <= a.
+template <int NU, int NB>
+constexpr void sort_columns(typename ChainPlan<NU, NB>::Body& body) {
+  SpeedColumns<NU>& c = body.columns;
+  for (int a = 1; a < c.omega_count; ++a) {
+    for (int e = a; e > 0 && c.omega[e - 1] > c.omega[e]; --e) {
+      std::swap(c.omega[e - 1], c.omega[e]);
+      std::swap(body.omega_source[e - 1], body.omega_source[e]);
+    }
+  }
+  std::array<int, NU> order{};
+  for (int a = 0; a < c.v_count; ++a) order[a] = a;
+  for (int a = 1; a < c.v_count; ++a) {
+    for (int e = a; e > 0 && c.v[order[e - 1]] > c.v[order[e]]; --e) {
+      std::swap(order[e - 1], order[e]);
+    }
+  }
+  const std::array<int, NU> old_v = c.v, old_pivot = body.v_pivot_body;
+  std::array<int, NU> new_slot{};
+  for (int a = 0; a < c.v_count; ++a) {
+    c.v[a] = old_v[order[a]];
+    body.v_pivot_body[a] = old_pivot[order[a]];
+    new_slot[order[a]] = a;
+  }
+  for (int e = 0; e < body.extension_count; ++e) {
+    body.extension[e].slot = new_slot[body.extension[e].slot];
+  }
 }
 
 }  // namespace detail
 
 /// A topology from its bodies: checks the tree (root first, parents before children, indices in
-/// range, each rotation speed used once) and works out the plan. Throws std::invalid_argument.
+/// range, each rotation speed used once) and works out the plan. Throws std::invalid_argument;
+/// in a constant expression an invalid topology does not compile.
 template <int NU, int NB>
-ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodies) {
+constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodies) {
   ChainTopology<NU, NB> topo;
   topo.bodies = bodies;
   ChainPlan<NU, NB>& plan = topo.plan;
   plan.speed_owner.fill(-1);
-  const auto fail = [](int k, const std::string& what) {
-    throw std::invalid_argument("chain body " + std::to_string(k) + ": " + what);
-  };
   const auto in_range = [](int first, int count) { return first >= 0 && first + count <= NU; };
   const auto claim_rotation = [&](int k, int first, int count) {
-    if (!in_range(first, count)) fail(k, "rate indices out of range");
+    if (!in_range(first, count)) throw std::invalid_argument("chain: rate indices out of range");
     for (int j = first; j < first + count; ++j) {
-      if (plan.speed_owner[j] >= 0) fail(k, "speed " + std::to_string(j) + " used twice");
+      if (plan.speed_owner[j] >= 0) throw std::invalid_argument("chain: a speed is used twice");
       plan.speed_owner[j] = k;
     }
   };
@@ -197,30 +237,40 @@ ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodies) {
     const JointSpec& joint = bodies[k].joint;
     auto& b = plan.bodies[k];
     SpeedColumns<NU>& c = b.columns;
-    if (joint.rotation.count < 0 || joint.rotation.count > 3) fail(k, "1 to 3 rotation axes");
+    if (joint.rotation.count < 1 || joint.rotation.count > 3) {
+      throw std::invalid_argument("chain: a joint has 1 to 3 rotation axes");
+    }
     if (joint.kind == JointSpec::Kind::kFree) {
-      if (k != 0 || joint.parent != -1) fail(k, "only the first body may be the free root");
-      if (bodies[k].cg.extension_index >= 0) fail(k, "the root's CG is its origin");
+      if (k != 0 || joint.parent != -1) {
+        throw std::invalid_argument("chain: only the first body may be the free root");
+      }
+      if (bodies[k].cg.extension_index >= 0 || joint.rotation.count != 3) {
+        throw std::invalid_argument("chain: the root is a rigid body with a 3-angle attitude");
+      }
       if (!in_range(joint.position_index, 3) || !in_range(joint.velocity_index, 3) ||
-          !in_range(joint.angle_index, joint.rotation.count)) {
-        fail(k, "coordinate indices out of range");
+          !in_range(joint.angle_index, 3)) {
+        throw std::invalid_argument("chain: root coordinate indices out of range");
       }
       claim_rotation(k, joint.rate_index, 3);
       translation = joint.velocity_index;
       for (int i = 0; i < 3; ++i) {
         c.omega[c.omega_count] = joint.rate_index + i;
-        b.omega_source[c.omega_count++] = -2;
+        b.omega_source[c.omega_count++] = ChainPlan<NU, NB>::kRootRate;
       }
       // The root rotates about its CG, so its own rates leave its V empty.
     } else {
-      if (k == 0) fail(k, "the first body must be the free root");
-      if (joint.parent < 0 || joint.parent >= k) fail(k, "parent must come before the child");
-      if (!in_range(joint.angle_index, joint.rotation.count)) fail(k, "angle indices out of range");
+      if (k == 0) throw std::invalid_argument("chain: the first body must be the free root");
+      if (joint.parent < 0 || joint.parent >= k) {
+        throw std::invalid_argument("chain: a parent must come before its child");
+      }
+      if (!in_range(joint.angle_index, joint.rotation.count)) {
+        throw std::invalid_argument("chain: angle indices out of range");
+      }
       claim_rotation(k, joint.rate_index, joint.rotation.count);
       const auto& parent = plan.bodies[joint.parent].columns;
       for (int a = 0; a < parent.omega_count; ++a) {
         c.omega[c.omega_count] = parent.omega[a];
-        b.omega_source[c.omega_count++] = -1;
+        b.omega_source[c.omega_count++] = ChainPlan<NU, NB>::kInherited;
       }
       for (int g = 0; g < joint.rotation.count; ++g) {
         c.omega[c.omega_count] = joint.rate_index + g;
@@ -236,19 +286,25 @@ ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodies) {
       for (int a = k; a > 0; a = bodies[a].joint.parent) {
         const PointSpec& att = bodies[a].joint.attachment;
         if (att.extension_index < 0) continue;
-        if (!in_range(att.extension_index, 1)) fail(a, "extension index out of range");
+        if (!in_range(att.extension_index, 1)) {
+          throw std::invalid_argument("chain: extension index out of range");
+        }
         detail::add_extension<NU, NB>(b, att.extension_index, bodies[a].joint.parent, att);
       }
       const PointSpec& cg = bodies[k].cg;
       if (cg.extension_index >= 0) {
-        if (!in_range(cg.extension_index, 1)) fail(k, "extension index out of range");
+        if (!in_range(cg.extension_index, 1)) {
+          throw std::invalid_argument("chain: extension index out of range");
+        }
         detail::add_extension<NU, NB>(b, cg.extension_index, k, cg);
       }
     }
   }
-  if (translation < 0) fail(0, "the first body must be the free root");
-  for (auto& b : plan.bodies) b.columns.translation = translation;
-  topo.planned = true;
+  if (translation < 0) throw std::invalid_argument("chain: the first body must be the free root");
+  for (auto& b : plan.bodies) {
+    b.columns.translation = translation;
+    detail::sort_columns<NU, NB>(b);
+  }
   return topo;
 }
 
@@ -258,69 +314,85 @@ namespace detail {
 /// r_P = r_O + rho, v_P = v_O + w x rho + rho_dot,
 /// a_r,P = a_r,O + alpha_r x rho + w x (w x rho) + 2 w x rho_dot (the last is the Coriolis term of
 /// the extending riser that Eq. 21 shows and Eq. 22 omits; MODEL.md section 2). Returns rho_N.
-template <int NU>
+template <PointSpec Spec, int NU>
 Vec3 carry_point(const BodyKinematics<NU>& body, const Vec3& alpha_r_N, const Vec3& offset_B,
-                 const PointSpec& spec, const Vec<NU>& q, const Vec<NU>& u, PointKinematics& out) {
-  Vec3 rho_B = offset_B;
-  Vec3 rho_dot_N = Vec3::Zero();
-  if (spec.extension_index >= 0) {
-    rho_B += spec.extension_scale * q[spec.extension_index] * spec.extension_axis_B;
-    rho_dot_N =
-        (spec.extension_scale * u[spec.extension_index]) * (body.C_N_B * spec.extension_axis_B);
-  }
-  const Vec3 rho_N = body.C_N_B * rho_B;
+                 const Vec<NU>& q, const Vec<NU>& u, PointKinematics& out) {
   const Vec3& w = body.w_NB_N;
-  const Vec3 w_x_rho = w.cross(rho_N);
-  out.r_N = body.origin.r_N + rho_N;
-  out.v_N = body.origin.v_N + w_x_rho + rho_dot_N;
-  out.a_r_N = body.origin.a_r_N + alpha_r_N.cross(rho_N) + w.cross(w_x_rho + 2.0 * rho_dot_N);
-  return rho_N;
+  if constexpr (Spec.extension_index >= 0) {
+    constexpr int axis = static_cast<int>(Spec.extension_axis);
+    Vec3 rho_B = offset_B;
+    rho_B[axis] += Spec.extension_scale * q[Spec.extension_index];
+    const Vec3 rho_N = body.C_N_B * rho_B;
+    const Vec3 rho_dot_N = (Spec.extension_scale * u[Spec.extension_index]) * body.C_N_B.col(axis);
+    const Vec3 w_x_rho = w.cross(rho_N);
+    out.r_N = body.origin.r_N + rho_N;
+    out.v_N = body.origin.v_N + w_x_rho + rho_dot_N;
+    out.a_r_N = body.origin.a_r_N + alpha_r_N.cross(rho_N) + w.cross(w_x_rho + 2.0 * rho_dot_N);
+    return rho_N;
+  } else {
+    const Vec3 rho_N = body.C_N_B * offset_B;
+    const Vec3 w_x_rho = w.cross(rho_N);
+    out.r_N = body.origin.r_N + rho_N;
+    out.v_N = body.origin.v_N + w_x_rho;
+    out.a_r_N = body.origin.a_r_N + alpha_r_N.cross(rho_N) + w.cross(w_x_rho);
+    return rho_N;
+  }
 }
 
 }  // namespace detail
 
-/// Evaluates the kinematics of every body of `topo` (built by make_chain) at (q, u) with the
-/// current `geometry`.
+/// Evaluates the kinematics of every body of the topology `Topo` (a constant made by make_chain)
+/// at (q, u) with the current `geometry`.
 ///
 /// `before_cg(k, body, cg_offset_B)` is called for each body once its orientation, angular
 /// velocity and origin are known and before its CG is placed; it may change the CG offset (the
 /// parachute's CG depends on the air density where it lies, Eq. 17), which is written back to
 /// `geometry`.
-template <int NU, int NB, class BeforeCg>
-void evaluate_chain(const ChainTopology<NU, NB>& topo, ChainGeometry<NB>& geometry,
-                    const Vec<NU>& q, const Vec<NU>& u, std::array<BodyKinematics<NU>, NB>& out,
+template <const auto& Topo, class BeforeCg>
+void evaluate_chain(ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geometry,
+                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& q,
+                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& u,
+                    std::array<BodyKinematics<std::remove_cvref_t<decltype(Topo)>::kNu>,
+                               std::remove_cvref_t<decltype(Topo)>::kNb>& out,
                     BeforeCg&& before_cg) {
-  if (!topo.planned) throw std::logic_error("evaluate_chain: topology not built by make_chain");
+  using Topology = std::remove_cvref_t<decltype(Topo)>;
+  constexpr int NU = Topology::kNu, NB = Topology::kNb;
+  using Plan = ChainPlan<NU, NB>;
   std::array<Vec3, NU> h_N;         // axis of each rotation speed, N (shared by all it moves)
   std::array<Vec3, NB> origin_rel;  // body origins from the root's, N: no altitude in differences
   std::array<Vec3, NB> alpha_r_N;
-  for (int k = 0; k < NB; ++k) {
-    const JointSpec& joint = topo.bodies[k].joint;
-    const auto& plan = topo.plan.bodies[k];
+  math::static_for<0, NB>([&](auto kc) {
+    constexpr int k = decltype(kc)::value;
+    constexpr const JointSpec& joint = Topo.bodies[k].joint;
+    constexpr const typename Plan::Body& plan = Topo.plan.bodies[k];
+    constexpr const SpeedColumns<NU>& c = plan.columns;
     BodyKinematics<NU>& b = out[k];
-    b.columns = plan.columns;
-    if (joint.kind == JointSpec::Kind::kFree) {
+    b.columns = c;
+    if constexpr (joint.kind == JointSpec::Kind::kFree) {
       // Root: attitude from its Euler sequence, body rates and CG velocity are speeds (Eqs. 11a,
       // 19a); its axes are the columns of C_N_B.
-      evaluate_euler_rotation(joint.rotation, q.data() + joint.angle_index, b.joint);
+      evaluate_euler_rotation<joint.rotation>(q.data() + joint.angle_index, b.joint);
       b.C_N_B = b.joint.C_P_C;
       b.w_NB_B = u.template segment<3>(joint.rate_index);
-      b.w_NB_N = b.C_N_B * b.w_NB_B;
+      b.w_NB_N.noalias() = b.C_N_B * b.w_NB_B;
       b.alpha_r_B.setZero();
       alpha_r_N[k].setZero();
       b.origin.r_N = q.template segment<3>(joint.position_index);
       b.origin.v_N = u.template segment<3>(joint.velocity_index);
       b.origin.a_r_N.setZero();
       origin_rel[k].setZero();
-      for (int i = 0; i < 3; ++i) h_N[joint.rate_index + i] = b.C_N_B.col(i);
+      math::static_for<0, 3>([&](auto ic) {
+        constexpr int i = decltype(ic)::value;
+        h_N[joint.rate_index + i] = b.C_N_B.col(i);
+      });
       before_cg(k, static_cast<const BodyKinematics<NU>&>(b), geometry.cg_offset_B[k]);
       b.cg = b.origin;
     } else {
       // Jointed body: angular velocity and remainder acceleration through the joint (Eqs. 11, 14).
-      const int p = joint.parent;
+      constexpr int p = joint.parent;
       const BodyKinematics<NU>& parent = out[p];
-      evaluate_euler(joint.rotation, q.data() + joint.angle_index, u.data() + joint.rate_index,
-                     b.joint);
+      evaluate_euler<joint.rotation>(q.data() + joint.angle_index, u.data() + joint.rate_index,
+                                     b.joint);
       const Mat3& C_P_B = b.joint.C_P_C;
       b.C_N_B.noalias() = parent.C_N_B * C_P_B;
       const Vec3 w_parent_B = C_P_B.transpose() * parent.w_NB_B;
@@ -329,53 +401,58 @@ void evaluate_chain(const ChainTopology<NU, NB>& topo, ChainGeometry<NB>& geomet
                     w_parent_B.cross(b.joint.w_rel_C);
       b.w_NB_N.noalias() = b.C_N_B * b.w_NB_B;
       alpha_r_N[k].noalias() = b.C_N_B * b.alpha_r_B;
-      for (int g = 0; g < joint.rotation.count; ++g) {
+      math::static_for<0, joint.rotation.count>([&](auto gc) {
+        constexpr int g = decltype(gc)::value;
         h_N[joint.rate_index + g].noalias() = b.C_N_B * b.joint.Gamma.col(g);
-      }
+      });
       // The joint point rides on the parent (Eqs. 15b, 15d).
-      origin_rel[k] =
-          origin_rel[p] + detail::carry_point(parent, alpha_r_N[p], geometry.attachment_offset_B[k],
-                                              joint.attachment, q, u, b.origin);
+      origin_rel[k] = origin_rel[p] +
+                      detail::carry_point<joint.attachment>(
+                          parent, alpha_r_N[p], geometry.attachment_offset_B[k], q, u, b.origin);
       // The CG rides on the body (Eqs. 15c, 15e, 19, 21, 22).
       before_cg(k, static_cast<const BodyKinematics<NU>&>(b), geometry.cg_offset_B[k]);
-      const Vec3 cg_rel =
-          origin_rel[k] + detail::carry_point(b, alpha_r_N[k], geometry.cg_offset_B[k],
-                                              topo.bodies[k].cg, q, u, b.cg);
+      const Vec3 cg_rel = origin_rel[k] + detail::carry_point<Topo.bodies[k].cg>(
+                                              b, alpha_r_N[k], geometry.cg_offset_B[k], q, u, b.cg);
       // V columns (Eq. 20): rotation about the speed's joint point, extension along its axis.
-      const SpeedColumns<NU>& c = plan.columns;
-      for (int a = 0; a < c.v_count; ++a) {
-        const int pivot = plan.v_pivot_body[a];
-        if (pivot >= 0) {
+      math::static_for<0, c.v_count>([&](auto ac) {
+        constexpr int a = decltype(ac)::value;
+        constexpr int pivot = plan.v_pivot_body[a];
+        if constexpr (pivot >= 0) {
           b.V_c_N.col(a) = h_N[c.v[a]].cross(cg_rel - origin_rel[pivot]);
         } else {
           b.V_c_N.col(a).setZero();
         }
-      }
-      for (int e = 0; e < plan.extension_count; ++e) {
-        const auto& term = plan.extension[e];
-        b.V_c_N.col(term.slot).noalias() += term.scale * (out[term.frame_body].C_N_B * term.axis);
-      }
+      });
+      math::static_for<0, plan.extension_count>([&](auto ec) {
+        constexpr const auto& term = plan.extension[decltype(ec)::value];
+        b.V_c_N.col(term.slot) +=
+            term.scale * out[term.frame_body].C_N_B.col(static_cast<int>(term.axis));
+      });
     }
     // Omega columns (Eq. 12): own axes directly, inherited ones as C_B_N h_j.
-    for (int a = 0; a < plan.columns.omega_count; ++a) {
-      const int source = plan.omega_source[a];
-      if (source >= 0) {
+    math::static_for<0, c.omega_count>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      constexpr int source = plan.omega_source[a];
+      if constexpr (source >= 0) {
         b.Omega_c_B.col(a) = b.joint.Gamma.col(source);
-      } else if (source == -2) {
-        b.Omega_c_B.col(a) = Vec3::Unit(plan.columns.omega[a] - joint.rate_index);
+      } else if constexpr (source == Plan::kRootRate) {
+        b.Omega_c_B.col(a) = Vec3::Unit(c.omega[a] - joint.rate_index);
       } else {
-        b.Omega_c_B.col(a).noalias() = b.C_N_B.transpose() * h_N[plan.columns.omega[a]];
+        b.Omega_c_B.col(a).noalias() = b.C_N_B.transpose() * h_N[c.omega[a]];
       }
-    }
-  }
+    });
+  });
 }
 
 /// evaluate_chain with fixed CG offsets.
-template <int NU, int NB>
-void evaluate_chain(const ChainTopology<NU, NB>& topo, const ChainGeometry<NB>& geometry,
-                    const Vec<NU>& q, const Vec<NU>& u, std::array<BodyKinematics<NU>, NB>& out) {
-  ChainGeometry<NB> g = geometry;
-  evaluate_chain(topo, g, q, u, out, [](int, const BodyKinematics<NU>&, Vec3&) {});
+template <const auto& Topo>
+void evaluate_chain(const ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geometry,
+                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& q,
+                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& u,
+                    std::array<BodyKinematics<std::remove_cvref_t<decltype(Topo)>::kNu>,
+                               std::remove_cvref_t<decltype(Topo)>::kNb>& out) {
+  auto g = geometry;
+  evaluate_chain<Topo>(g, q, u, out, [](int, const auto&, Vec3&) {});
 }
 
 }  // namespace prps::multibody

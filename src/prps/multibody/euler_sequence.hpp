@@ -10,6 +10,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "prps/math/sincos.hpp"
+#include "prps/math/static_for.hpp"
 #include "prps/math/types.hpp"
 
 namespace prps::multibody {
@@ -20,11 +22,6 @@ enum class Axis { kX = 0, kY = 1, kZ = 2 };
 struct EulerSequence {
   std::array<Axis, 3> axes{Axis::kX, Axis::kY, Axis::kZ};
   int count = 3;
-};
-
-/// Sines and cosines of the sequence angles, computed once per evaluation.
-struct EulerTrig {
-  std::array<double, 3> s{}, c{};
 };
 
 /// Everything one evaluation needs from an Euler sequence at angles q and rates qdot:
@@ -39,12 +36,14 @@ struct EulerJointState {
 
 namespace detail {
 
-/// M <- M * R_axis(s, c) (transpose = false) or M * R_axis^T (transpose = true), in place. An
+/// M <- M * R_axis(s, c) (Transpose = false) or M * R_axis^T (Transpose = true), in place. An
 /// elementary rotation mixes only the two columns of the other axes, so this is 12 multiplies
-/// instead of the 27 of a full 3x3 product (evaluate_euler went from ~1000 to ~400 instructions).
-inline void rotate_columns(Mat3& M, Axis axis, double s, double c, bool transpose) {
-  const int i = (static_cast<int>(axis) + 1) % 3, j = (static_cast<int>(axis) + 2) % 3;
-  const double sj = transpose ? -s : s;
+/// instead of the 27 of a full 3x3 product; the axis is a template argument, so the columns are
+/// constant offsets.
+template <Axis A, bool Transpose>
+inline void rotate_columns(Mat3& M, double s, double c) {
+  constexpr int i = (static_cast<int>(A) + 1) % 3, j = (static_cast<int>(A) + 2) % 3;
+  const double sj = Transpose ? -s : s;
   const Vec3 mi = M.col(i), mj = M.col(j);
   M.col(i) = c * mi + sj * mj;
   M.col(j) = c * mj - sj * mi;
@@ -52,62 +51,66 @@ inline void rotate_columns(Mat3& M, Axis axis, double s, double c, bool transpos
 
 }  // namespace detail
 
-/// Sines and cosines of the first `count` angles, one sincos call each: glibc's sincos returns
-/// the same values as sin and cos and costs one call instead of two (10 vs ~17 ns measured).
-inline void sin_cos(int count, const double* angles, std::array<double, 3>& s,
-                    std::array<double, 3>& c) {
-  for (int j = 0; j < count; ++j) ::sincos(angles[j], &s[j], &c[j]);
-}
-
-/// Rotation only (C_P_C = R_1 R_2 ... R_n) and the angles' sines and cosines, into `out`; Gamma
-/// and the rate terms are left untouched. The free root needs no more: its rates are speeds.
-inline void evaluate_euler_rotation(const EulerSequence& seq, const double* angles,
-                                    EulerJointState& out) {
-  sin_cos(seq.count, angles, out.sin_angle, out.cos_angle);
+/// Rotation only (C_P_C = R_1 R_2 ... R_n) and the angles' sines and cosines (math/sincos.hpp),
+/// into `out`; Gamma and the rate terms are left untouched. The free root needs no more: its
+/// rates are speeds.
+template <EulerSequence Seq>
+inline void evaluate_euler_rotation(const double* angles, EulerJointState& out) {
+  math::static_for<0, Seq.count>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
+    math::sin_cos(angles[j], out.sin_angle[j], out.cos_angle[j]);
+  });
   out.C_P_C.setIdentity();
-  for (int j = 0; j < seq.count; ++j) {
-    detail::rotate_columns(out.C_P_C, seq.axes[j], out.sin_angle[j], out.cos_angle[j], false);
-  }
+  math::static_for<0, Seq.count>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
+    detail::rotate_columns<Seq.axes[j], false>(out.C_P_C, out.sin_angle[j], out.cos_angle[j]);
+  });
 }
 
-/// Rotation, joint partial matrix and its rate term of `seq` at `angles` with rates `rates`,
-/// written into `out` (no temporaries: the joint state is 30 doubles, copying it cost ~5 % of an
-/// evaluation).
+/// Rotation, joint partial matrix and its rate term of the sequence `Seq` at `angles` with rates
+/// `rates`, written into `out`.
 ///
 /// omega_rel_C = sum_j (R_{j+1} ... R_n)^T e_j qdot_j, so column j of Gamma is e_j carried through
 /// the rotations that follow it. Differentiating, Gammadot*qdot = sum_{j<i} (Gamma_j qdot_j) x
 /// (Gamma_i qdot_i): each axis is swept by the angular velocity of the rotations after it. This
 /// reproduces the printed Eqs. 14b and 14d term by term (checked in the tests).
-inline void evaluate_euler(const EulerSequence& seq, const double* angles, const double* rates,
-                           EulerJointState& out) {
-  evaluate_euler_rotation(seq, angles, out);
-  const std::array<double, 3>& s = out.sin_angle;
-  const std::array<double, 3>& c = out.cos_angle;
+template <EulerSequence Seq>
+inline void evaluate_euler(const double* angles, const double* rates, EulerJointState& out) {
+  constexpr int n = Seq.count;
+  evaluate_euler_rotation<Seq>(angles, out);
   // Gamma column j = (R_{j+1} ... R_n)^T e_j, built from the last axis backwards.
   out.Gamma.setZero();
   Mat3 tail_T = Mat3::Identity();  // (R_{j+1} ... R_n)^T
-  for (int j = seq.count - 1; j >= 0; --j) {
-    out.Gamma.col(j) = tail_T.col(static_cast<int>(seq.axes[j]));
-    if (j > 0) detail::rotate_columns(tail_T, seq.axes[j], s[j], c[j], true);
-  }
+  math::static_for<0, n>([&](auto ic) {
+    constexpr int j = n - 1 - decltype(ic)::value;
+    out.Gamma.col(j) = tail_T.col(static_cast<int>(Seq.axes[j]));
+    if constexpr (j > 0) {
+      detail::rotate_columns<Seq.axes[j], true>(tail_T, out.sin_angle[j], out.cos_angle[j]);
+    }
+  });
   // Relative angular velocity and the remainder term Gammadot * qdot.
   std::array<Vec3, 3> wj;
   out.w_rel_C.setZero();
-  for (int j = 0; j < seq.count; ++j) {
+  math::static_for<0, n>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
     wj[j] = out.Gamma.col(j) * rates[j];
     out.w_rel_C += wj[j];
-  }
+  });
   out.gamma_dot_qdot.setZero();
-  for (int j = 0; j < seq.count; ++j) {
-    for (int i = j + 1; i < seq.count; ++i) out.gamma_dot_qdot += wj[j].cross(wj[i]);
-  }
+  math::static_for<0, n>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
+    math::static_for<j + 1, n>([&](auto ic) {
+      constexpr int i = decltype(ic)::value;
+      out.gamma_dot_qdot += wj[j].cross(wj[i]);
+    });
+  });
 }
 
 /// evaluate_euler returning the state by value (tests, one-off uses).
-inline EulerJointState evaluate_euler(const EulerSequence& seq, const double* angles,
-                                      const double* rates) {
+template <EulerSequence Seq>
+inline EulerJointState evaluate_euler(const double* angles, const double* rates) {
   EulerJointState out;
-  evaluate_euler(seq, angles, rates, out);
+  evaluate_euler<Seq>(angles, rates, out);
   return out;
 }
 

@@ -9,7 +9,9 @@
 // remainder accelerations; chain.hpp), the generalized mass matrix, the right-hand side, and the
 // LU solve. Bodies are independent terms of the sums, so a new topology changes nothing here.
 #include <array>
+#include <type_traits>
 
+#include "prps/math/static_for.hpp"
 #include "prps/math/types.hpp"
 #include "prps/multibody/chain.hpp"
 #include "prps/multibody/linear_solve.hpp"
@@ -40,52 +42,77 @@ struct KaneSystem {
 
 namespace detail {
 
-/// M(i, j) += x for the lower triangle, whichever order the indices come in.
+/// Copies the strict lower triangle onto the upper one.
 template <int NU>
-void add_lower(Mat<NU, NU>& M, int i, int j, double x) {
-  if (i >= j) {
-    M(i, j) += x;
-  } else {
-    M(j, i) += x;
-  }
+void mirror_lower(Mat<NU, NU>& M) {
+  math::static_for<0, NU>([&](auto ic) {
+    constexpr int i = decltype(ic)::value;
+    math::static_for<i + 1, NU>([&](auto jc) {
+      constexpr int j = decltype(jc)::value;
+      M(i, j) = M(j, i);
+    });
+  });
 }
+
+template <class Topology>
+using KinematicsOf = std::array<BodyKinematics<Topology::kNu>, Topology::kNb>;
 
 }  // namespace detail
 
-/// Generalized mass matrix sum_k Omega_k^T I_k Omega_k + V_k^T m_k V_k (left side of Eq. 3).
+/// Generalized mass matrix sum_k Omega_k^T I_k Omega_k + V_k^T m_k V_k (left side of Eq. 3) for
+/// the topology `Topo` (chain.hpp).
 ///
-/// Works on each body's compact columns (chain.hpp, SpeedColumns): the lower triangle of
-/// Omega^T (I Omega) and m V^T V over the non-zero columns, and the root's identity translation
-/// columns in closed form (m on the diagonal, m V in the cross terms), then mirrors. Same sums as
+/// Works on each body's compact columns (SpeedColumns): the lower triangle of Omega^T (I Omega)
+/// and m V^T V over the non-zero columns only, and the root's identity translation columns in
+/// closed form (m on the diagonal, m V in the cross terms), then mirrors. The column lists are
+/// compile-time constants, so every product is unrolled at a fixed address of M. Same sums as
 /// the dense products (assemble_mass_matrix_dense) to round-off, in a fixed order
-/// (deterministic). Measured against the dense Eigen products: BM_MassMatrix* in
-/// bench/bench_eom.cpp.
-template <int NU, int NB>
-void assemble_mass_matrix(const std::array<BodyKinematics<NU>, NB>& kin,
-                          const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
+/// (deterministic); measured against them in bench/bench_eom.cpp (BM_MassMatrix*).
+template <const auto& Topo>
+void assemble_mass_matrix(
+    const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
+    const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
+    Mat<std::remove_cvref_t<decltype(Topo)>::kNu, std::remove_cvref_t<decltype(Topo)>::kNu>& M) {
+  using Topology = std::remove_cvref_t<decltype(Topo)>;
+  constexpr int NU = Topology::kNu, NB = Topology::kNb;
+  using math::static_for;
   M.setZero();
-  Mat<3, NU> I_Omega;
-  for (int k = 0; k < NB; ++k) {
+  static_for<0, NB>([&](auto kc) {
+    constexpr int k = decltype(kc)::value;
+    constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
     const BodyKinematics<NU>& b = kin[k];
-    const SpeedColumns<NU>& c = b.columns;
     const Mat3& I = inertia[k].inertia_B;
     const double m = inertia[k].mass_kg;
-    for (int a = 0; a < c.omega_count; ++a) I_Omega.col(a).noalias() = I * b.Omega_c_B.col(a);
-    for (int a = 0; a < c.omega_count; ++a) {
-      for (int e = 0; e <= a; ++e) {
-        detail::add_lower(M, c.omega[a], c.omega[e], b.Omega_c_B.col(a).dot(I_Omega.col(e)));
-      }
-    }
-    for (int a = 0; a < c.v_count; ++a) {
-      const Vec3 mV = m * b.V_c_N.col(a);
-      for (int e = 0; e <= a; ++e) detail::add_lower(M, c.v[a], c.v[e], mV.dot(b.V_c_N.col(e)));
-      for (int i = 0; i < 3; ++i) detail::add_lower(M, c.translation + i, c.v[a], mV[i]);
-    }
-    for (int i = 0; i < 3; ++i) M(c.translation + i, c.translation + i) += m;
-  }
-  for (int i = 0; i < NU; ++i) {
-    for (int j = i + 1; j < NU; ++j) M(i, j) = M(j, i);
-  }
+    static_for<0, c.omega_count>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      const Vec3 I_w_a = I * b.Omega_c_B.col(a);
+      static_for<a, c.omega_count>([&](auto ec) {
+        constexpr int e = decltype(ec)::value;  // omega[e] >= omega[a]: lower triangle
+        M(c.omega[e], c.omega[a]) += b.Omega_c_B.col(e).dot(I_w_a);
+      });
+    });
+    static_for<0, c.v_count>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      const Vec3 mV_a = m * b.V_c_N.col(a);
+      static_for<a, c.v_count>([&](auto ec) {
+        constexpr int e = decltype(ec)::value;
+        M(c.v[e], c.v[a]) += b.V_c_N.col(e).dot(mV_a);
+      });
+      static_for<0, 3>([&](auto ic) {
+        constexpr int t = c.translation + decltype(ic)::value;
+        if constexpr (t > c.v[a]) {
+          M(t, c.v[a]) += mV_a[decltype(ic)::value];
+        } else {
+          M(c.v[a], t) += mV_a[decltype(ic)::value];
+        }
+      });
+    });
+    static_for<0, 3>([&](auto ic) {
+      constexpr int t = c.translation + decltype(ic)::value;
+      M(t, t) += m;
+    });
+  });
+  detail::mirror_lower(M);
 }
 
 /// The dense form of assemble_mass_matrix, kept as the reference the tests compare against.
@@ -103,14 +130,19 @@ void assemble_mass_matrix_dense(const std::array<BodyKinematics<NU>, NB>& kin,
 }
 
 /// Right side of Eq. 3: generalized active forces plus the velocity-only inertia terms.
-template <int NU, int NB>
-void assemble_rhs(const std::array<BodyKinematics<NU>, NB>& kin,
-                  const std::array<BodyInertia, NB>& inertia, const std::array<BodyLoad, NB>& loads,
-                  Vec<NU>& rhs) {
+template <const auto& Topo>
+void assemble_rhs(const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
+                  const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
+                  const std::array<BodyLoad, std::remove_cvref_t<decltype(Topo)>::kNb>& loads,
+                  Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& rhs) {
+  using Topology = std::remove_cvref_t<decltype(Topo)>;
+  constexpr int NU = Topology::kNu, NB = Topology::kNb;
+  using math::static_for;
   rhs.setZero();
-  for (int k = 0; k < NB; ++k) {
+  static_for<0, NB>([&](auto kc) {
+    constexpr int k = decltype(kc)::value;
+    constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
     const BodyKinematics<NU>& b = kin[k];
-    const SpeedColumns<NU>& c = b.columns;
     const BodyInertia& in = inertia[k];
     const Vec3& w = b.w_NB_B;
     const Vec3 moment = loads[k].moment_B - in.inertia_B * b.alpha_r_B - in.inertia_rate_B * w -
@@ -118,10 +150,16 @@ void assemble_rhs(const std::array<BodyKinematics<NU>, NB>& kin,
     const Vec3 force = loads[k].force_N -
                        in.mass_rate_kg_per_s * (b.cg.v_N - in.mass_rate_reference_velocity_N) -
                        in.mass_kg * b.cg.a_r_N;
-    for (int a = 0; a < c.omega_count; ++a) rhs[c.omega[a]] += b.Omega_c_B.col(a).dot(moment);
-    for (int a = 0; a < c.v_count; ++a) rhs[c.v[a]] += b.V_c_N.col(a).dot(force);
+    static_for<0, c.omega_count>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      rhs[c.omega[a]] += b.Omega_c_B.col(a).dot(moment);
+    });
+    static_for<0, c.v_count>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      rhs[c.v[a]] += b.V_c_N.col(a).dot(force);
+    });
     rhs.template segment<3>(c.translation) += force;
-  }
+  });
 }
 
 /// Generalized accelerations from the assembled system (linear_solve.hpp: fixed-size Cholesky of
@@ -134,13 +172,15 @@ Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
 }
 
 /// The Kane pipeline of Eq. 3 given the kinematics, mass properties and loads of every body.
-template <int NU, int NB>
-Vec<NU> solve_kane(const std::array<BodyKinematics<NU>, NB>& kin,
-                   const std::array<BodyInertia, NB>& inertia,
-                   const std::array<BodyLoad, NB>& loads, KaneSystem<NU>& sys) {
-  assemble_mass_matrix<NU, NB>(kin, inertia, sys.mass_matrix);
-  assemble_rhs<NU, NB>(kin, inertia, loads, sys.rhs);
-  return solve_udot<NU>(sys);
+template <const auto& Topo>
+Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_kane(
+    const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
+    const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
+    const std::array<BodyLoad, std::remove_cvref_t<decltype(Topo)>::kNb>& loads,
+    KaneSystem<std::remove_cvref_t<decltype(Topo)>::kNu>& sys) {
+  assemble_mass_matrix<Topo>(kin, inertia, sys.mass_matrix);
+  assemble_rhs<Topo>(kin, inertia, loads, sys.rhs);
+  return solve_udot(sys);
 }
 
 }  // namespace prps::multibody

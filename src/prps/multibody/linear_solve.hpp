@@ -9,27 +9,13 @@
 // bench/bench_eom.cpp. A matrix that is not positive definite falls back to Eigen's LU with
 // partial pivoting, so no input is refused.
 #include <cmath>
-#include <type_traits>
 
 #include <Eigen/LU>
 
+#include "prps/math/static_for.hpp"
 #include "prps/math/types.hpp"
 
 namespace prps::multibody {
-
-namespace detail {
-
-/// Calls f(std::integral_constant<int, I>) for I = Begin .. End - 1: loops whose bounds are
-/// compile-time constants, so the fixed-size factorization below is unrolled completely.
-template <int Begin, int End, class F>
-inline void static_for(F&& f) {
-  if constexpr (Begin < End) {
-    f(std::integral_constant<int, Begin>{});
-    static_for<Begin + 1, End>(f);
-  }
-}
-
-}  // namespace detail
 
 /// Solves M x = b reading only the lower triangle of M, by the square-root-free Cholesky
 /// factorization M = L D L^T (L unit lower triangular, D diagonal). Returns false (x unspecified)
@@ -42,7 +28,7 @@ inline void static_for(F&& f) {
 /// ~1 200 for this one; BM_SolveCholesky in bench/bench_eom.cpp.
 template <int N>
 bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
-  using detail::static_for;
+  using math::static_for;
   Mat<N, N> W = M;  // lower triangle: the trailing matrix, then L (unit diagonal implied)
   Vec<N> inv_d;
   bool positive = true;

@@ -11,44 +11,6 @@
 
 namespace prps::system {
 
-using multibody::Axis;
-using multibody::BodySpec;
-using multibody::JointSpec;
-
-multibody::ChainTopology<kNu, kNb> make_prps_topology() {
-  std::array<BodySpec, kNb> bodies;
-
-  // Payload: free body, attitude N -> B1 by Y (theta), Z (psi), X (phi) (Eq. 4); rates in B1,
-  // CG velocity in N (Eq. 8).
-  BodySpec& payload = bodies[kPayload];
-  payload.joint.kind = JointSpec::Kind::kFree;
-  payload.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 3};
-  payload.joint.angle_index = kThetaPay;
-  payload.joint.rate_index = kThetaPay;  // p, q, r occupy u[0..2]
-  payload.joint.position_index = kX0;
-  payload.joint.velocity_index = kX0;
-
-  // Riser: universal joint at J1, B1 -> B2 by Y then Z (Eq. 5); its CG at L/2 along X_B2 (Eq. 16).
-  BodySpec& riser = bodies[kRiser];
-  riser.joint.kind = JointSpec::Kind::kEuler;
-  riser.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 2};
-  riser.joint.angle_index = kThetaRiser;
-  riser.joint.rate_index = kThetaRiser;
-  riser.joint.parent = kPayload;
-  riser.cg = {kLRiser, Vec3::UnitX(), 0.5};
-
-  // Parachute: spherical joint at J2 = J1 + L X_B2, B2 -> B3 by Y, X, Z (Eq. 6); CG at Lcm along
-  // X_B3 (Eq. 17, geometry set per evaluation).
-  BodySpec& parachute = bodies[kParachute];
-  parachute.joint.kind = JointSpec::Kind::kEuler;
-  parachute.joint.rotation = {{Axis::kY, Axis::kX, Axis::kZ}, 3};
-  parachute.joint.angle_index = kThetaPar;
-  parachute.joint.rate_index = kThetaPar;
-  parachute.joint.parent = kRiser;
-  parachute.joint.attachment = {kLRiser, Vec3::UnitX(), 1.0};
-  return multibody::make_chain<kNu, kNb>(bodies);
-}
-
 namespace {
 
 models::WindProfile make_wind(const EnvironmentParams& env) {
@@ -60,7 +22,6 @@ models::WindProfile make_wind(const EnvironmentParams& env) {
 
 PrpsModel::PrpsModel(const PrpsParams& params)
     : params_(params),
-      topology_(make_prps_topology()),
       atmosphere_(params.environment.atmosphere, params.environment.tropical),
       wind_(make_wind(params.environment)) {
   if (params_.parachute.canopy) canopy_.emplace(*params_.parachute.canopy);
@@ -346,8 +307,8 @@ void kinematic_equations(double t, const QVec& q, const UVec& u, Workspace& ws) 
 void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
   update_inflation(model, t, ws);
   update_geometry(model, ws);
-  multibody::evaluate_chain<kNu, kNb>(
-      model.topology(), ws.geometry, q, u, ws.kin,
+  multibody::evaluate_chain<kPrpsTopology>(
+      ws.geometry, q, u, ws.kin,
       [&](int k, const multibody::BodyKinematics<kNu>& body, Vec3& cg_offset_B) {
         if (k == kParachute && model.canopy())
           cg_offset_B = Vec3(update_canopy(model, body, ws), 0, 0);
@@ -360,8 +321,8 @@ void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wor
 void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
   const PrpsParams& p = model.params();
   prepare(model, t, q, u, ws);
-  multibody::assemble_mass_matrix<kNu, kNb>(ws.kin, ws.inertia, ws.kane.mass_matrix);
-  multibody::assemble_rhs<kNu, kNb>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
+  multibody::assemble_mass_matrix<kPrpsTopology>(ws.kin, ws.inertia, ws.kane.mass_matrix);
+  multibody::assemble_rhs<kPrpsTopology>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
   if (p.riser.law == models::RiserLaw::kRigid) {
     // Rigid riser: L is prescribed (Ldot = 0), so its equation becomes Lddot = 0; the removed
     // row's residual is the constraint tension, the only generalized force along L. Row and

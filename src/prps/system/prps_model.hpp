@@ -20,6 +20,7 @@
 #include "prps/models/wind.hpp"
 #include "prps/multibody/chain.hpp"
 #include "prps/multibody/kane.hpp"
+#include "prps/system/prps_topology.hpp"
 #include "prps/system/state_layout.hpp"
 
 namespace prps::system {
@@ -148,7 +149,7 @@ class PrpsModel {
   explicit PrpsModel(const PrpsParams& params);
 
   const PrpsParams& params() const { return params_; }
-  const multibody::ChainTopology<kNu, kNb>& topology() const { return topology_; }
+  const multibody::ChainTopology<kNu, kNb>& topology() const { return kPrpsTopology; }
   const models::Atmosphere& atmosphere() const { return atmosphere_; }
   const models::WindProfile& wind() const { return wind_; }
   const std::optional<models::CanopyModel>& canopy() const { return canopy_; }
@@ -162,16 +163,11 @@ class PrpsModel {
 
  private:
   PrpsParams params_;
-  multibody::ChainTopology<kNu, kNb> topology_;
   models::Atmosphere atmosphere_;
   models::WindProfile wind_;
   std::optional<models::CanopyModel> canopy_;
   std::optional<models::InflationSchedule> inflation_;
 };
-
-/// The joints of the paper as a chain: free Y-Z-X payload (Eq. 4), universal Y-Z riser joint with
-/// the elastic length (Eqs. 5, 16), spherical Y-X-Z parachute joint (Eq. 6).
-multibody::ChainTopology<kNu, kNb> make_prps_topology();
 
 /// Everything but the dynamics at (t, q, u): kinematic equations (ws.qdot), mass properties,
 /// chain kinematics and every active load. Shared with any other formulation of the dynamics

@@ -1,0 +1,21 @@
+#pragma once
+// Loops whose bounds are compile-time constants, for the fixed-size kernels that must unroll
+// completely (constant indices become addressing-mode offsets instead of loop counters).
+#include <type_traits>
+#include <utility>
+
+namespace prps::math {
+
+/// Calls f(std::integral_constant<int, I>{}) for I = Begin .. End - 1, in order. A fold over an
+/// index sequence rather than recursion, so that no instantiation is left out of line.
+template <int Begin, int End, class F>
+[[gnu::always_inline]] inline void static_for(F&& f) {
+  if constexpr (Begin < End) {
+    [&]<int... I>(std::integer_sequence<int, I...>) [[gnu::always_inline]] {
+      (f(std::integral_constant<int, Begin + I>{}), ...);
+    }
+    (std::make_integer_sequence<int, End - Begin>{});
+  }
+}
+
+}  // namespace prps::math
