@@ -171,6 +171,61 @@ Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
   return solve_spd_or_lu<NU>(sys.mass_matrix, sys.rhs);
 }
 
+/// solve_udot for a system assembled for the topology `Topo`, using what the assembly guarantees:
+/// the root's three translation speeds have the block m_total * I (every body's V holds the
+/// identity there), so they are eliminated in closed form first and the Cholesky factorization
+/// runs on the 9 x 9 Schur complement S = M_RR - B B^T / m (B = M_RT). The serial chain of pivots
+/// shrinks from 12 to 9 (BM_SolveSchur vs BM_SolveCholesky in bench/bench_eom.cpp). Falls back to
+/// the full solve when S is not positive definite.
+template <const auto& Topo>
+Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_udot(
+    const KaneSystem<std::remove_cvref_t<decltype(Topo)>::kNu>& sys) {
+  constexpr int NU = std::remove_cvref_t<decltype(Topo)>::kNu;
+  constexpr int NR = NU - 3;
+  constexpr int t = Topo.plan.bodies[0].columns.translation;
+  // The other speeds, in increasing order.
+  constexpr std::array<int, NR> R = [] {
+    std::array<int, NR> r{};
+    int n = 0;
+    for (int i = 0; i < NU; ++i) {
+      if (i < t || i >= t + 3) r[n++] = i;
+    }
+    return r;
+  }();
+  using math::static_for;
+  const Mat<NU, NU>& M = sys.mass_matrix;
+  const double inv_m = 1.0 / M(t, t);
+  Mat<NR, 3> B;  // M(R, T), read from the lower triangle
+  static_for<0, NR>([&](auto ac) {
+    constexpr int a = decltype(ac)::value;
+    static_for<0, 3>([&](auto ic) {
+      constexpr int i = decltype(ic)::value;
+      B(a, i) = R[a] > t + i ? M(R[a], t + i) : M(t + i, R[a]);
+    });
+  });
+  Mat<NR, NR> S;
+  Vec<NR> y;
+  const Vec3 r_T = sys.rhs.template segment<3>(t);
+  static_for<0, NR>([&](auto ec) {
+    constexpr int e = decltype(ec)::value;
+    const Vec3 b_e = inv_m * B.row(e).transpose();
+    static_for<e, NR>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      S(a, e) = M(R[a], R[e]) - B.row(a).dot(b_e);
+    });
+    y[e] = sys.rhs[R[e]] - r_T.dot(b_e);
+  });
+  Vec<NR> x_R;
+  if (!cholesky_solve<NR>(S, y, x_R)) return solve_udot<NU>(sys);
+  Vec<NU> x;
+  static_for<0, NR>([&](auto ac) {
+    constexpr int a = decltype(ac)::value;
+    x[R[a]] = x_R[a];
+  });
+  x.template segment<3>(t) = inv_m * (r_T - B.transpose() * x_R);
+  return x;
+}
+
 /// The Kane pipeline of Eq. 3 given the kinematics, mass properties and loads of every body.
 template <const auto& Topo>
 Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_kane(
@@ -180,7 +235,7 @@ Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_kane(
     KaneSystem<std::remove_cvref_t<decltype(Topo)>::kNu>& sys) {
   assemble_mass_matrix<Topo>(kin, inertia, sys.mass_matrix);
   assemble_rhs<Topo>(kin, inertia, loads, sys.rhs);
-  return solve_udot(sys);
+  return solve_udot<Topo>(sys);
 }
 
 }  // namespace prps::multibody

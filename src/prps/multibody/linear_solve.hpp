@@ -21,17 +21,20 @@ namespace prps::multibody {
 /// factorization M = L D L^T (L unit lower triangular, D diagonal). Returns false (x unspecified)
 /// when a pivot of D is not positive, i.e. M is not symmetric positive definite.
 ///
-/// Right-looking (outer-product) form: each pivot column updates the trailing lower triangle by
-/// independent column updates, so no inner loop is a reduction whose every term waits on the
-/// previous one; no square roots and one division per column; every loop unrolled at compile
-/// time. 12 x 12 (callgrind, g++ 12 -O3): 3 390 instructions for the loop-based L L^T form,
-/// ~1 200 for this one; BM_SolveCholesky in bench/bench_eom.cpp.
+/// Right-looking (outer-product) form with the forward substitution carried along as an extra
+/// column: each pivot updates the trailing lower triangle and the right side by independent
+/// operations, so the only serial chain is pivot -> reciprocal -> next pivot; no square roots;
+/// every loop unrolled at compile time. 12 x 12 (callgrind, g++ 12 -O3): 3 390 instructions for
+/// the loop-based L L^T form with dot-product inner loops, ~2 100 for this one, and about 40 %
+/// less time (the old form was bound by the latency of its reductions); BM_SolveCholesky in
+/// bench/bench_eom.cpp.
 template <int N>
 bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
   using math::static_for;
   Mat<N, N> W = M;  // lower triangle: the trailing matrix, then L (unit diagonal implied)
   Vec<N> inv_d;
   bool positive = true;
+  x = b;
   static_for<0, N>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
     const double d = W(j, j);
@@ -44,6 +47,7 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
         constexpr int r = decltype(rc)::value;
         W(r, c) -= l_cj * W(r, j);
       });
+      x[c] -= l_cj * x[j];  // L y = b, one column at a time
     });
     static_for<j + 1, N>([&](auto rc) {
       constexpr int r = decltype(rc)::value;
@@ -51,15 +55,7 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
     });
   });
   if (!positive) return false;
-  // L y = b, D z = y, L^T x = z.
-  x = b;
-  static_for<0, N>([&](auto jc) {
-    constexpr int j = decltype(jc)::value;
-    static_for<j + 1, N>([&](auto rc) {
-      constexpr int r = decltype(rc)::value;
-      x[r] -= W(r, j) * x[j];
-    });
-  });
+  // D z = y, L^T x = z.
   x = x.cwiseProduct(inv_d);
   static_for<0, N>([&](auto ic) {
     constexpr int j = N - 1 - decltype(ic)::value;

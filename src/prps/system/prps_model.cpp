@@ -142,6 +142,16 @@ multibody::BodyLoad load_at_point(const Vec3& force_N, const Vec3& point_N,
   return load;
 }
 
+// Records a load of one source on body k and adds it to the body's total (ws.loads), as it is
+// computed: summing the table afterwards re-read every entry just stored (a store-to-load stall
+// each) and cost an eighth of a vacuum evaluation. The mass-rate report is not a load source of
+// the total: the core applies those terms through BodyInertia.
+void add_load(Workspace& ws, int k, LoadSource source, const multibody::BodyLoad& load) {
+  ws.load_by_source[k][source] = load;
+  ws.loads[k].force_N += load.force_N;
+  ws.loads[k].moment_B += load.moment_B;
+}
+
 // Air at the payload and parachute CGs: density (MODEL.md section 3) and wind (MODEL.md section
 // 4). The riser carries no aerodynamic load (Section 3.1), so it needs no air.
 void update_air(const PrpsModel& model, Workspace& ws) {
@@ -175,8 +185,7 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
     a.force_factor = p.aero.inflation_factor_on_payload ? in.f_inf : 1.0;
     in.aero_payload = models::aero_loads(*p.aero.payload, a);
     in.aero_force_payload_N = b1.C_N_B * in.aero_payload.force_B_N;
-    ws.load_by_source[kPayload][kAero].force_N = in.aero_force_payload_N;
-    ws.load_by_source[kPayload][kAero].moment_B = in.aero_payload.moment_ref_B_Nm;
+    add_load(ws, kPayload, kAero, {in.aero_force_payload_N, in.aero_payload.moment_ref_B_Nm});
   }
 
   // Parachute: reference point J2 + L1 X_B3, velocity at the CG (option: at the reference
@@ -207,9 +216,9 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
     // M = M_ref + (r_ref - r_CG) x F about the CG (MODEL.md section 4).
     const Vec3 ref_from_cg_B = b3.C_N_B.transpose() * (r_ref_N - b3.cg.r_N);
     in.aero_force_parachute_N = b3.C_N_B * in.aero_parachute.force_B_N;
-    ws.load_by_source[kParachute][kAero].force_N = in.aero_force_parachute_N;
-    ws.load_by_source[kParachute][kAero].moment_B =
-        in.aero_parachute.moment_ref_B_Nm + ref_from_cg_B.cross(in.aero_parachute.force_B_N);
+    add_load(ws, kParachute, kAero,
+             {in.aero_force_parachute_N,
+              in.aero_parachute.moment_ref_B_Nm + ref_from_cg_B.cross(in.aero_parachute.force_B_N)});
   }
 }
 
@@ -224,12 +233,12 @@ void deployment_loads(const PrpsParams& p, const QVec& q, const UVec& u, Workspa
   const double mdot = p.deployment.mass_per_length_kg_per_m * l_dot;
   ws.inputs.transfer_mass_rate_kg_per_s = mdot;
   const Vec3 f_gt_N = -mdot * l_dot * ws.kin[kRiser].C_N_B.col(0);
-  ws.load_by_source[kParachute][kThrust] =
-      load_at_point(f_gt_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]);
+  add_load(ws, kParachute, kThrust,
+           load_at_point(f_gt_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]));
   const auto& b1 = ws.kin[kPayload];
   const Vec3 f_me_B1 = mdot * b1.w_NB_B.cross(p.payload.r_J1_O1_B1_m);
-  ws.load_by_source[kPayload][kMassEjection] =
-      load_at_point(b1.C_N_B * f_me_B1, ws.kin[kRiser].origin.r_N, b1);
+  add_load(ws, kPayload, kMassEjection,
+           load_at_point(b1.C_N_B * f_me_B1, ws.kin[kRiser].origin.r_N, b1));
 }
 
 // The -mdot (v - v_air) and -Idot omega terms the core applies for the payload and the parachute
@@ -248,38 +257,29 @@ void mass_rate_report(Workspace& ws) {
 void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspace& ws) {
   const PrpsParams& p = model.params();
   for (auto& body : ws.load_by_source) body.fill(multibody::BodyLoad{});
+  ws.loads.fill(multibody::BodyLoad{});
   update_air(model, ws);
   update_mass_rates(model, ws);
 
   // Gravity (Eq. 26) on each body's own mass: the apparent mass is not weighed (MODEL.md 3).
   const double g = p.environment.gravity_m_per_s2;
   const double m3 = model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg;
-  ws.load_by_source[kPayload][kGravity].force_N = Vec3(-p.payload.mass_kg * g, 0, 0);
-  ws.load_by_source[kRiser][kGravity].force_N = Vec3(-p.riser.mass_kg * g, 0, 0);
-  ws.load_by_source[kParachute][kGravity].force_N = Vec3(-m3 * g, 0, 0);
+  add_load(ws, kPayload, kGravity, {Vec3(-p.payload.mass_kg * g, 0, 0), Vec3::Zero()});
+  add_load(ws, kRiser, kGravity, {Vec3(-p.riser.mass_kg * g, 0, 0), Vec3::Zero()});
+  add_load(ws, kParachute, kGravity, {Vec3(-m3 * g, 0, 0), Vec3::Zero()});
 
   // Riser tension (Eq. 27) pulls J1 towards J2 and J2 towards J1 along X_B2.
   ws.riser_tension_N = models::riser_tension_N(p.riser, q[kLRiser], u[kLRiser]);
   const Vec3 x_B2_N = ws.kin[kRiser].C_N_B.col(0);
   const Vec3 f_on_payload_N = ws.riser_tension_N * x_B2_N;
-  ws.load_by_source[kPayload][kRiserForce] =
-      load_at_point(f_on_payload_N, ws.kin[kRiser].origin.r_N, ws.kin[kPayload]);
-  ws.load_by_source[kParachute][kRiserForce] =
-      load_at_point(-f_on_payload_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]);
+  add_load(ws, kPayload, kRiserForce,
+           load_at_point(f_on_payload_N, ws.kin[kRiser].origin.r_N, ws.kin[kPayload]));
+  add_load(ws, kParachute, kRiserForce,
+           load_at_point(-f_on_payload_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]));
 
   aero_loads(model, ws);
   deployment_loads(p, q, u, ws);
   mass_rate_report(ws);
-
-  // Totals per body; the mass-rate terms are applied by the core through BodyInertia.
-  for (int k = 0; k < kNb; ++k) {
-    ws.loads[k] = multibody::BodyLoad{};
-    for (int s = 0; s < kNumLoadSources; ++s) {
-      if (s == kMassRate) continue;
-      ws.loads[k].force_N += ws.load_by_source[k][s].force_N;
-      ws.loads[k].moment_B += ws.load_by_source[k][s].moment_B;
-    }
-  }
 }
 
 // Kinematic differential equations qdot = N(q) u (MODEL.md section 1). The payload's Euler rates
@@ -332,10 +332,10 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
     constrained.mass_matrix.col(kLRiser).setZero();
     constrained.mass_matrix(kLRiser, kLRiser) = 1.0;
     constrained.rhs[kLRiser] = 0.0;
-    ws.udot = multibody::solve_udot<kNu>(constrained);
+    ws.udot = multibody::solve_udot<kPrpsTopology>(constrained);
     ws.riser_tension_N = ws.kane.rhs[kLRiser] - ws.kane.mass_matrix.row(kLRiser).dot(ws.udot);
   } else {
-    ws.udot = multibody::solve_udot<kNu>(ws.kane);
+    ws.udot = multibody::solve_udot<kPrpsTopology>(ws.kane);
   }
 }
 
