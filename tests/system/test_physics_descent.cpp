@@ -92,8 +92,9 @@ TEST(PhysicsDescent, ClosedParachuteLeavesThePayloadAlone) {
   EXPECT_NEAR(ws.udot[kX0], -g + drag / sc.params.payload.mass_kg, 1e-9 * g);
 }
 
-// Golden summary values of the two paper cases (measured with these scenarios; rel. tolerance
-// 1e-3: the adaptive integrator at rel_tol 1e-7 reproduces them to ~1e-6 across compilers).
+// Golden summary values of the two paper cases (measured with these scenarios and their
+// integrator settings; rel. tolerance 1e-3, well above the integration error of those settings:
+// docs/validation.md, "Integration tolerance"). Peaks are over every accepted step.
 struct Golden {
   const char* name;
   double expected;
@@ -120,9 +121,9 @@ TEST(PhysicsRegression, SrbValidationSummary) {
   ASSERT_EQ(r.status, sim::RunStatus::kGround) << r.message;
   const sim::RunMetrics& m = r.metrics;
   expect_goldens("srb_validation",
-                 {{"ground time [s]", 38.2661, r.t_final_s},
-                  {"touchdown vertical speed [m/s]", 44.186363, -m.final_velocity_N.x()},
-                  {"peak riser tension [N]", 1047464.8, m.peak_riser_tension_N},
+                 {{"ground time [s]", 38.266093, r.t_final_s},
+                  {"touchdown vertical speed [m/s]", 44.186357, -m.final_velocity_N.x()},
+                  {"peak riser tension [N]", 1048226.3, m.peak_riser_tension_N},
                   {"max parachute swing [deg]", 20.0, m.max_parachute_swing_rad * kRadToDeg}});
 }
 
@@ -135,13 +136,13 @@ TEST(PhysicsRegression, EndToEndSummary) {
   ASSERT_FALSE(r.events.empty());
   EXPECT_EQ(r.events.front().name, "line_stretch");
   expect_goldens("end_to_end",
-                 {{"line stretch [s]", 1.280053731, r.events.front().t_s},
-                  {"ground time [s]", 33.19605, r.t_final_s},
+                 {{"line stretch [s]", 1.280053732, r.events.front().t_s},
+                  {"ground time [s]", 33.196046, r.t_final_s},
                   {"touchdown vertical speed [m/s]", 44.561825, -m.final_velocity_N.x()},
-                  {"landing point east [m]", 255.55295, m.final_east_m},
-                  {"peak riser tension [N]", 1392895.2, m.peak_riser_tension_N},
-                  {"peak parachute aero force [N]", 1287463.8, m.peak_parachute_aero_force_N},
-                  {"peak payload load factor [g]", 2.0719347, m.peak_payload_load_factor_g}});
+                  {"landing point east [m]", 255.55290, m.final_east_m},
+                  {"peak riser tension [N]", 1392890.6, m.peak_riser_tension_N},
+                  {"peak parachute aero force [N]", 1287496.4, m.peak_parachute_aero_force_N},
+                  {"peak payload load factor [g]", 2.0719152, m.peak_payload_load_factor_g}});
 }
 
 }  // namespace

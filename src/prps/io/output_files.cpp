@@ -155,7 +155,7 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
                                             {"east_m", m.final_east_m},
                                             {"north_m", m.final_north_m}}
                            : nlohmann::json(nullptr)},
-      {"note", "peaks over the output rows (output_interval_s)"}};
+      {"note", "peaks over every accepted integrator step and output row"}};
   return s;
 }
 

@@ -196,6 +196,7 @@ void solve_prepared(const system::PrpsModel& model, const system::QVec& q, const
   ws.z = Eigen::PartialPivLU<Mat<kNz, kNz>>(A).solve(b);
   if (rigid) ws.z[kLRiser] = 0.0;  // its column was removed: exactly zero, like the Kane path
   ws.udot = ws.z.head<kNu>();
+  ws.prep.udot = ws.udot;  // the shared workspace reports the accelerations too (metrics, rows)
   JointReactions& r = ws.reactions;
   r.f_J1_N = ws.z.segment<3>(kForceJ1);
   r.couple_J1_Nm = ws.z[kCoupleJ1];

@@ -354,9 +354,9 @@ bool step_budget_spent(long attempted, const IntegratorSettings& s, double t,
 }
 
 // Classical RK4 at a fixed step, shortened to land exactly on grid points and t_end.
-template <int N, class Rhs, class Monitor>
+template <int N, class Rhs, class Monitor, class OnStep>
 void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings& s,
-             Monitor& monitor, IntegrationResult<N>& result) {
+             Monitor& monitor, OnStep& on_step, IntegrationResult<N>& result) {
   Rk4Workspace<N> ws;
   Vec<N> k1, k_new, y_new;
   if (!start_derivative(f, t, y, k1, monitor, result)) return;
@@ -388,6 +388,7 @@ void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings&
       hermite_interpolate(y, k1, y_new, k_new, h, (tq - t) / h, out);
     };
     const bool stop = monitor.after_step(t, t_new, y_new, interp);
+    if (!stop) on_step(t_new, y_new);
     t = t_new;
     y = y_new;
     k1 = k_new;
@@ -399,9 +400,9 @@ void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings&
 }
 
 // Adaptive Dormand–Prince 5(4) with FSAL, PI step control and dense output (DOPRI5 logic).
-template <int N, class Rhs, class Monitor>
+template <int N, class Rhs, class Monitor, class OnStep>
 void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings& s,
-                Monitor& monitor, IntegrationResult<N>& result) {
+                Monitor& monitor, OnStep& on_step, IntegrationResult<N>& result) {
   constexpr double uround = std::numeric_limits<double>::epsilon();
   Dopri5Workspace<N> ws;
   Vec<N> k1;
@@ -455,6 +456,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
         ws.dense.eval((tq - t) / h, out);
       };
       const bool stop = monitor.after_step(t, t_new, ws.y_new, interp);
+      if (!stop) on_step(t_new, ws.y_new);
       const double factor = controller.factor(err);
       t = t_new;
       y = ws.y_new;
@@ -486,12 +488,16 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
 ///  - observer: bool(double t, const Vec<N>& y) (or void); called at t0, at every grid time
 ///    t0 + k output_interval_s < t_end exactly (0 = no grid), at each event hit and at the final
 ///    time; returning false stops the run with kObserverStop.
+///  - on_step: void(double t, const Vec<N>& y), called after every accepted step that the run
+///    goes on from (after its events and grid points), when the last right-side evaluation was
+///    exactly rhs(t, y): both methods end a step with the derivative at the new point (RK4's
+///    Hermite slope, DP45's FSAL stage), so per-step quantities cost no extra evaluation.
 /// Throws std::invalid_argument on invalid settings; never allocates per step.
-template <int N, class Rhs, class Observer>
+template <int N, class Rhs, class Observer, class OnStep>
 IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,
                                const IntegratorSettings& settings,
                                const std::vector<Event<N>>& events, double output_interval_s,
-                               Observer&& observer) {
+                               Observer&& observer, OnStep&& on_step) {
   detail::validate(t0, t_end, settings, events, output_interval_s);
   IntegrationResult<N> result;
   result.t = t0;
@@ -507,11 +513,21 @@ IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_
   if (detail::flag_nonfinite(y0, "initial state", t0, result)) return result;
   if (monitor.start(t0, y0)) return result;
   if (settings.method == Method::kRk4) {
-    detail::run_rk4(f, t0, y0, t_end, settings, monitor, result);
+    detail::run_rk4(f, t0, y0, t_end, settings, monitor, on_step, result);
   } else {
-    detail::run_dopri5(f, t0, y0, t_end, settings, monitor, result);
+    detail::run_dopri5(f, t0, y0, t_end, settings, monitor, on_step, result);
   }
   return result;
+}
+
+/// integrate() without a per-step callback.
+template <int N, class Rhs, class Observer>
+IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,
+                               const IntegratorSettings& settings,
+                               const std::vector<Event<N>>& events, double output_interval_s,
+                               Observer&& observer) {
+  return integrate(std::forward<Rhs>(rhs), t0, y0, t_end, settings, events, output_interval_s,
+                   std::forward<Observer>(observer), [](double, const Vec<N>&) {});
 }
 
 /// integrate() without an observer.

@@ -129,10 +129,9 @@ std::vector<Event<system::kNy>> model_events(const system::PrpsModel& model, con
   return events;
 }
 
-void accumulate_metrics(const system::PrpsModel& model, double t, const system::YVec& y,
-                        const system::Workspace& ws, RunMetrics& m) {
-  const system::PrpsParams& p = model.params();
-  const double g = p.environment.gravity_m_per_s2;
+void accumulate_peaks(const system::PrpsModel& model, double t, const system::Workspace& ws,
+                      RunMetrics& m) {
+  const double g = model.params().environment.gravity_m_per_s2;
   auto peak = [t](double value, double& best, double& t_best) {
     if (value > best) {
       best = value;
@@ -153,6 +152,12 @@ void accumulate_metrics(const system::PrpsModel& model, double t, const system::
       std::max(m.max_parachute_swing_rad, swing_angle(ws.kin[kParachute].C_N_B));
   m.max_cg_distance_rate_m_per_s =
       std::max(m.max_cg_distance_rate_m_per_s, std::abs(ws.inputs.cg_distance_rate_m_per_s));
+}
+
+void accumulate_metrics(const system::PrpsModel& model, double t, const system::YVec& y,
+                        const system::Workspace& ws, RunMetrics& m) {
+  const system::PrpsParams& p = model.params();
+  accumulate_peaks(model, t, ws, m);
   if (ws.inputs.aero_payload.alpha_limited) ++m.alpha_limited_rows[0];
   if (ws.inputs.aero_parachute.alpha_limited) ++m.alpha_limited_rows[1];
   ++m.rows;

@@ -1,7 +1,7 @@
 #pragma once
 // What a run reports beyond the state: the model columns of the time history (f_inf, aero loads,
 // angles of attack, parachute mass properties, air), the stage events of the opening sequence,
-// and the summary metrics (peaks, swings, touchdown) accumulated at the output rows.
+// and the summary metrics (peaks, swings, touchdown) accumulated over the steps and output rows.
 #include <array>
 #include <vector>
 
@@ -25,7 +25,7 @@ std::size_t fill_model_columns(const system::PrpsModel& model, const system::YVe
 std::vector<Event<system::kNy>> model_events(const system::PrpsModel& model, const RunSettings& run,
                                              const system::YVec& y0);
 
-/// Peaks and extremes over the output rows (MODEL.md and issue 3 item 4).
+/// Peaks and extremes over every accepted step and output row (MODEL.md and issue 3 item 4).
 struct RunMetrics {
   double peak_riser_tension_N = 0.0;
   double t_peak_riser_tension_s = 0.0;
@@ -45,7 +45,13 @@ struct RunMetrics {
   double final_east_m = 0.0, final_north_m = 0.0;  // landing point from the launch point
 };
 
-/// Updates the metrics with one output row whose state was evaluated into `ws`.
+/// Updates the peaks and extremes with one evaluated state (every accepted integrator step and
+/// every output row, so that the peaks do not depend on the output interval).
+void accumulate_peaks(const system::PrpsModel& model, double t, const system::Workspace& ws,
+                      RunMetrics& m);
+
+/// Updates the metrics with one output row whose state was evaluated into `ws`: the peaks, the
+/// row counts and the final state.
 void accumulate_metrics(const system::PrpsModel& model, double t, const system::YVec& y,
                         const system::Workspace& ws, RunMetrics& m);
 

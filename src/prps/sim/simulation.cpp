@@ -130,6 +130,7 @@ struct KaneEom {
   double kinetic_J(const system::PrpsModel& m, const YVec& y) const {
     return system::energy(m, y.tail<kNu>(), ws).kinetic_J;
   }
+  const system::Workspace& last() const { return ws; }
 };
 
 struct NewtonEulerEom {
@@ -144,6 +145,7 @@ struct NewtonEulerEom {
   double kinetic_J(const system::PrpsModel&, const YVec&) const {
     return newton_euler::kinetic_energy_J(ws.prep);
   }
+  const system::Workspace& last() const { return ws.prep; }
 };
 
 template <class Eom>
@@ -210,8 +212,12 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     result.u_final = last_output_y.tail<kNu>();
   };
   try {
+    // Peaks at every accepted step, from the stage evaluation the integrator made there.
+    auto on_step = [&](double t, const YVec&) {
+      accumulate_peaks(model, t, stages.last(), result.metrics);
+    };
     const IntegrationResult<kNy> r = integrate(rhs, 0.0, y0, run.end_time_s, integrator, events,
-                                               run.output_interval_s, observer);
+                                               run.output_interval_s, observer, on_step);
     result.t_final_s = r.t;
     result.q_final = r.y.head<kNq>();
     result.u_final = r.y.tail<kNu>();
