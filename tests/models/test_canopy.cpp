@@ -130,6 +130,22 @@ TEST(Canopy, SrbCaseMatchesPaperFormulas) {
   EXPECT_NEAR(props.iyy_kg_m2, 3874661.5944419806, 1e-5);
 }
 
+TEST(Canopy, CmDistanceAloneEqualsEvaluateBitForBit) {
+  for (CanopyScaling scaling : {CanopyScaling::kLinear, CanopyScaling::kSqrt, CanopyScaling::kFixed}) {
+    CanopyParams p;
+    p.scaling = scaling;
+    const CanopyModel model(p);
+    for (double f : {0.0, 0.05, 0.45, 1.0, 1.3}) {
+      for (double rho : {0.0, 0.4135, 1.16886}) {
+        EXPECT_EQ(model.cm_distance_m(f, rho), model.evaluate(f, rho).cm_distance_m)
+            << "f=" << f << " rho=" << rho;
+      }
+    }
+    EXPECT_THROW(static_cast<void>(model.cm_distance_m(0.5, -1.0)), std::domain_error);
+    EXPECT_THROW(static_cast<void>(model.cm_distance_m(-0.1, 1.0)), std::domain_error);
+  }
+}
+
 TEST(Canopy, DerivativesMatchFiniteDifferences) {
   struct Case {
     CanopyScaling scaling;

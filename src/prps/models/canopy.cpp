@@ -99,6 +99,9 @@ CanopyModel::CanopyModel(const CanopyParams& params) : params_(params) {
   apparent_mass_coefficient_ = params_.apparent_mass ? alpha0_ / (2.0 - alpha0_) : 0.0;
   steady_volume_m3_ = (2.0 / 3.0) * kPi * params_.steady_radius_m * params_.steady_radius_m *
                       params_.steady_height_m;
+  const double r0_5 = std::pow(params_.nominal_radius_m, 5);
+  apparent_ixx_per_density_m5_ = params_.apparent_inertia ? kApparentIxxFactor * r0_5 : 0.0;
+  apparent_iyy_per_density_m5_ = params_.apparent_inertia ? kApparentIyyFactor * r0_5 : 0.0;
   const double size_limit = params_.line_length_m / params_.steady_radius_m;
   switch (params_.scaling) {
     case CanopyScaling::kLinear:
@@ -113,14 +116,31 @@ CanopyModel::CanopyModel(const CanopyParams& params) : params_(params) {
   }
 }
 
-CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
-  const CanopyParams& p = params_;
+void CanopyModel::check_domain(double f_inf, double rho) const {
   if (!(f_inf >= 0.0 && f_inf < max_inflation_factor_) || !(rho >= 0.0) || !std::isfinite(rho)) {
     throw std::domain_error("canopy: need 0 <= f_inf < " + std::to_string(max_inflation_factor_) +
                             " (canopy radius below the line length) and finite density >= 0; got "
                             "f_inf = " +
                             std::to_string(f_inf) + ", density = " + std::to_string(rho));
   }
+}
+
+double CanopyModel::cm_distance_m(double f_inf, double rho) const {
+  check_domain(f_inf, rho);
+  const CanopyParams& p = params_;
+  const ScalePowers sp = scale_powers(p.scaling, f_inf);
+  const double r2 = p.steady_radius_m * p.steady_radius_m * sp.s2;
+  const double m_included = rho * steady_volume_m3_ * sp.s3;
+  // Eqs. 17-18, the same expressions as evaluate() so that both give the same bits.
+  const double lines_cm = 0.5 * std::sqrt(p.line_length_m * p.line_length_m - r2);
+  const double m_total = p.lines_mass_kg + p.canopy_mass_kg + m_included;
+  return (p.lines_mass_kg * lines_cm + (p.canopy_mass_kg + m_included) * p.canopy_cm_distance_m) /
+         m_total;
+}
+
+CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
+  const CanopyParams& p = params_;
+  check_domain(f_inf, rho);
   CanopyProperties out;
   const ScalePowers sp = scale_powers(p.scaling, f_inf);
   const double rss2 = p.steady_radius_m * p.steady_radius_m;
@@ -158,9 +178,8 @@ CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
   const Sensitivity& dlcm = out.cm_distance;
 
   // Eq. 38a: Ixx = mL·Ls²sin²β/12 + (2/3)mC·r² + 0.063ρR0⁵, with Ls²sin²β = r².
-  const double r0_5 = std::pow(p.nominal_radius_m, 5);
-  const double kxx = p.apparent_inertia ? kApparentIxxFactor * r0_5 : 0.0;
-  const double kyy = p.apparent_inertia ? kApparentIyyFactor * r0_5 : 0.0;
+  const double kxx = apparent_ixx_per_density_m5_;
+  const double kyy = apparent_iyy_per_density_m5_;
   out.ixx_kg_m2 = (ml / 12.0 + 2.0 * mc / 3.0) * r2 + kxx * rho;
   out.ixx = {(ml / 12.0 + 2.0 * mc / 3.0) * dr2_df, kxx};
 

@@ -79,6 +79,10 @@ class CanopyModel {
   /// reaches the line length (asin(r/Ls) undefined): f_inf >= max_inflation_factor().
   CanopyProperties evaluate(double f_inf, double density_kg_per_m3) const;
 
+  /// Lcm alone (Eq. 17), as evaluate() gives it, for the first guess of the parachute CG
+  /// (a sixth of evaluate's cost: no asin, no inertias). Same domain and errors as evaluate().
+  double cm_distance_m(double f_inf, double density_kg_per_m3) const;
+
   /// Supremum of f_inf for which r < Ls (infinite for kFixed).
   double max_inflation_factor() const { return max_inflation_factor_; }
   /// Eq. 35b's α0 for the steady-state shape (constant: r/h does not change with f_inf).
@@ -95,6 +99,10 @@ class CanopyModel {
   double apparent_mass_coefficient_;
   double max_inflation_factor_;
   double steady_volume_m3_;  // (2/3)π r_ss² h_ss
+  double apparent_ixx_per_density_m5_;  // 0.063 R0⁵ (Eq. 38a), 0 with apparent inertia off
+  double apparent_iyy_per_density_m5_;  // 0.042 R0⁵ (Eq. 38b)
+
+  void check_domain(double f_inf, double rho) const;
 };
 
 }  // namespace prps::models

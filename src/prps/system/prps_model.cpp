@@ -65,7 +65,7 @@ double update_canopy(const PrpsModel& model, const multibody::BodyKinematics<kNu
   const models::CanopyModel& canopy = *model.canopy();
   const double h_J2 = parachute.origin.r_N.x(), x3 = parachute.C_N_B(0, 0);
   const double rho_j2 = model.air(h_J2).density_kg_per_m3;
-  const double lcm_guess = canopy.evaluate(in.f_inf, rho_j2).cm_distance_m;
+  const double lcm_guess = canopy.cm_distance_m(in.f_inf, rho_j2);
   const models::AtmosphereSample at_cg = model.air(h_J2 + lcm_guess * x3);
   in.density_kg_per_m3[kParachute] = at_cg.density_kg_per_m3;
   in.density_gradient_parachute_kg_per_m4 = at_cg.density_gradient_kg_per_m4;
