@@ -78,7 +78,7 @@ AeroLoads aero_loads(const AeroParams& params, const AeroInput& input) {
   const Vec3& v = input.v_air_B_m_per_s;
 
   // Total angle of attack from the axial and cross-flow parts of v (x = X_B).
-  const double cross_speed = std::hypot(v.y(), v.z());
+  const double cross_speed = std::sqrt(v.y() * v.y() + v.z() * v.z());  // no overflow at airspeeds
   out.alpha_total_rad = std::atan2(cross_speed, -v.x());
   const Vec3 c =
       cross_speed > 0.0 ? Vec3(0.0, v.y() / cross_speed, v.z() / cross_speed) : Vec3::UnitZ();

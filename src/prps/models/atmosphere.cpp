@@ -59,6 +59,7 @@ Atmosphere::Atmosphere(AtmosphereKind kind, const TropicalAtmosphereParams& trop
       heat_capacity_ratio_ = tropical.heat_capacity_ratio;
       layers_[0] = {0.0, tropical.sea_level_temperature_K, -tropical.lapse_rate_K_per_m,
                     tropical.sea_level_pressure_Pa};
+      layer_constants(layers_[0]);
       layer_count_ = 1;
       add_layer(tropical.tropopause_altitude_m, 0.0);
       break;
@@ -69,6 +70,7 @@ Atmosphere::Atmosphere(AtmosphereKind kind, const TropicalAtmosphereParams& trop
       heat_capacity_ratio_ = kUS76HeatCapacityRatio;
       layers_[0] = {0.0, kUS76SeaLevelTemperature_K, kUS76Lapse_K_per_m[0],
                     kUS76SeaLevelPressure_Pa};
+      layer_constants(layers_[0]);
       layer_count_ = 1;
       for (std::size_t i = 1; i < kUS76Base_m.size(); ++i) {
         add_layer(kUS76Base_m[i], kUS76Lapse_K_per_m[i]);
@@ -92,7 +94,15 @@ void Atmosphere::add_layer(double base_geopotential_m, double lapse_K_per_m) {
                         -gravity_m_per_s2_ / (gas_constant_J_per_kg_K_ * below.lapse_K_per_m));
   }
   layers_[layer_count_] = {base_geopotential_m, temperature, lapse_K_per_m, pressure};
+  layer_constants(layers_[layer_count_]);
   ++layer_count_;
+}
+
+void Atmosphere::layer_constants(Layer& layer) const {
+  layer.exponent = layer.lapse_K_per_m == 0.0
+                       ? 0.0
+                       : -gravity_m_per_s2_ / (gas_constant_J_per_kg_K_ * layer.lapse_K_per_m);
+  layer.inv_base_temperature = 1.0 / layer.base_temperature_K;
 }
 
 AtmosphereSample Atmosphere::sample_geopotential(double h) const {
@@ -115,8 +125,11 @@ AtmosphereSample Atmosphere::sample_geopotential(double h) const {
     pressure = layer.base_pressure_Pa * std::exp(-g * dh / (gas_r * temperature));
     dlnrho_dh = -g / (gas_r * temperature);
   } else {
-    const double exponent = -g / (gas_r * layer.lapse_K_per_m);
-    pressure = layer.base_pressure_Pa * std::pow(temperature / layer.base_temperature_K, exponent);
+    // (T/T_b)^n as exp(n ln(T/T_b)): the same value to a few ulps at two thirds of pow's cost
+    // (three samples per evaluation of the SRB case).
+    const double exponent = layer.exponent;
+    pressure = layer.base_pressure_Pa *
+               std::exp(exponent * std::log(temperature * layer.inv_base_temperature));
     // ρ ∝ T^(exponent - 1), dT/dH = lapse.
     dlnrho_dh = (exponent - 1.0) * layer.lapse_K_per_m / temperature;
   }

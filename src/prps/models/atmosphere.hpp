@@ -63,10 +63,14 @@ class Atmosphere {
     double base_temperature_K;
     double lapse_K_per_m;  // dT/dH, signed
     double base_pressure_Pa;
+    // Derived once (layer_constants): the power of T/T_b in p/p_b (gradient layers), 1/T_b.
+    double exponent = 0.0;
+    double inv_base_temperature = 0.0;
   };
   static constexpr int kMaxLayers = 8;
 
   void add_layer(double base_geopotential_m, double lapse_K_per_m);
+  void layer_constants(Layer& layer) const;
 
   AtmosphereKind kind_;
   bool uses_geopotential_ = false;
