@@ -131,7 +131,8 @@ TEST(Canopy, SrbCaseMatchesPaperFormulas) {
 }
 
 TEST(Canopy, CmDistanceAloneEqualsEvaluateBitForBit) {
-  for (CanopyScaling scaling : {CanopyScaling::kLinear, CanopyScaling::kSqrt, CanopyScaling::kFixed}) {
+  for (CanopyScaling scaling :
+       {CanopyScaling::kLinear, CanopyScaling::kSqrt, CanopyScaling::kFixed}) {
     CanopyParams p;
     p.scaling = scaling;
     const CanopyModel model(p);

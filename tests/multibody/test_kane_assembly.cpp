@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "prps/multibody/kane.hpp"
 #include "prps/system/prps_model.hpp"
@@ -88,6 +89,61 @@ TEST(KaneAssembly, CompactColumnsAgreeWithTheRecursiveEquations) {
       EXPECT_LT((dense_V_N(kin[k]) - V_cg[k]).cwiseAbs().maxCoeff(), 1e-12 * scale) << "body " << k;
     }
   }
+}
+
+TEST(KaneAssembly, SchurSolveEqualsLuOnPrpsSystems) {
+  // solve_udot<Topo> eliminates the translation speeds (block m_total I) before its Cholesky;
+  // the answer is Eigen's LU on the full system to round-off, with the 1e-6 kg riser too.
+  std::mt19937 rng(11);
+  for (double riser_mass : {1e-6, 25.0}) {
+    auto params = test::srb_params();
+    params.riser.mass_kg = riser_mass;
+    const system::PrpsModel model(params);
+    system::Workspace ws;
+    for (int trial = 0; trial < 20; ++trial) {
+      system::QVec q;
+      system::UVec u;
+      test::random_state(rng, q, u);
+      system::evaluate(model, 0.0, q, u, ws);
+      const auto& M = ws.kane.mass_matrix;
+      const Mat3 translation_block = M.block<3, 3>(system::kX0, system::kX0);
+      EXPECT_TRUE(translation_block == Mat3::Identity() * M(system::kX0, system::kX0));
+      const Vec<12> lu = lu_solve<12>(M, ws.kane.rhs);
+      const Vec<12> schur = solve_udot<system::kPrpsTopology>(ws.kane);
+      EXPECT_LT((schur - lu).norm(), 1e-9 * (1.0 + lu.norm())) << "riser mass " << riser_mass;
+      EXPECT_LT((M * schur - ws.kane.rhs).norm(), 1e-10 * (1.0 + ws.kane.rhs.norm()));
+    }
+  }
+}
+
+TEST(KaneAssembly, SchurSolveFallsBackWhenTheComplementIsNotPositiveDefinite) {
+  // An indefinite rotational block (not a mass matrix, but a caller may build one): the
+  // factorization refuses it and the LU answer comes back.
+  KaneSystem<12> sys;
+  sys.mass_matrix = Mat<12, 12>::Identity();
+  sys.mass_matrix.block<3, 3>(system::kX0, system::kX0) *= 5.0;
+  sys.mass_matrix(0, 0) = -2.0;
+  sys.mass_matrix(1, 0) = sys.mass_matrix(0, 1) = 0.5;
+  sys.rhs = Vec<12>::LinSpaced(12, 1.0, 12.0);
+  const Vec<12> x = solve_udot<system::kPrpsTopology>(sys);
+  EXPECT_LT((sys.mass_matrix * x - sys.rhs).norm(), 1e-12);
+}
+
+TEST(KaneAssembly, MakeChainRejectsInvalidTopologies) {
+  const auto bodies = system::prps_bodies();
+  auto child_first = bodies;
+  child_first[2].joint.parent = 2;
+  EXPECT_THROW(static_cast<void>(make_chain<12, 3>(child_first)), std::invalid_argument);
+  auto shared_speed = bodies;
+  shared_speed[2].joint.rate_index = 3;  // the riser's theta rate
+  EXPECT_THROW(static_cast<void>(make_chain<12, 3>(shared_speed)), std::invalid_argument);
+  auto no_root = bodies;
+  no_root[0].joint.kind = JointSpec::Kind::kEuler;
+  EXPECT_THROW(static_cast<void>(make_chain<12, 3>(no_root)), std::invalid_argument);
+  auto out_of_range = bodies;
+  out_of_range[1].cg.extension_index = 12;
+  EXPECT_THROW(static_cast<void>(make_chain<12, 3>(out_of_range)), std::invalid_argument);
+  EXPECT_NO_THROW(static_cast<void>(make_chain<12, 3>(bodies)));
 }
 
 }  // namespace

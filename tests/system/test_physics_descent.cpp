@@ -127,6 +127,28 @@ TEST(PhysicsRegression, SrbValidationSummary) {
                   {"max parachute swing [deg]", 20.0, m.max_parachute_swing_rad * kRadToDeg}});
 }
 
+TEST(PhysicsRegression, PeaksDoNotDependOnTheOutputInterval) {
+  // The peaks are taken at every accepted step too: with rows only once a second the SRB opening
+  // peak (0.42 s) would be missed by 5 %; the steps do not depend on the rows (dense output).
+  io::Scenario sc = scenario("srb_validation");
+  sc.run.end_time_s = 3.0;
+  const PrpsModel model(sc.params);
+  sc.run.output_interval_s = 0.02;
+  const sim::RunResult fine = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  sc.run.output_interval_s = 1.0;
+  const sim::RunResult coarse = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(fine.steps, coarse.steps);
+  const sim::RunMetrics &f = fine.metrics, &c = coarse.metrics;
+  EXPECT_LT(c.rows, f.rows / 10);
+  EXPECT_NEAR(c.peak_riser_tension_N, f.peak_riser_tension_N, 1e-4 * f.peak_riser_tension_N);
+  EXPECT_NEAR(c.peak_parachute_aero_force_N, f.peak_parachute_aero_force_N,
+              1e-4 * f.peak_parachute_aero_force_N);
+  EXPECT_NEAR(c.peak_payload_load_factor_g, f.peak_payload_load_factor_g, 1e-4);
+  EXPECT_NEAR(c.t_peak_riser_tension_s, f.t_peak_riser_tension_s, 0.02);
+  EXPECT_GT(c.t_peak_riser_tension_s, 0.3);
+  EXPECT_LT(c.t_peak_riser_tension_s, 0.6);
+}
+
 TEST(PhysicsRegression, EndToEndSummary) {
   const io::Scenario sc = scenario("end_to_end");
   const PrpsModel model(sc.params);

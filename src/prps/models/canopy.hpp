@@ -98,7 +98,7 @@ class CanopyModel {
   double alpha0_;
   double apparent_mass_coefficient_;
   double max_inflation_factor_;
-  double steady_volume_m3_;  // (2/3)π r_ss² h_ss
+  double steady_volume_m3_;             // (2/3)π r_ss² h_ss
   double apparent_ixx_per_density_m5_;  // 0.063 R0⁵ (Eq. 38a), 0 with apparent inertia off
   double apparent_iyy_per_density_m5_;  // 0.042 R0⁵ (Eq. 38b)
 
