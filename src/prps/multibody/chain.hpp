@@ -14,8 +14,9 @@
 // columns those are depends on the topology alone, so make_chain works them out once (ChainPlan).
 // Each column is built directly instead of by carrying whole 3 x n_u matrices down the chain:
 // a rotation speed j turns everything outboard of its joint about the joint point p_j with the
-// axis h_j (in N, the same for every body it moves), so Omega_B col j = C_B_N h_j and
-// V col j = h_j x (r - p_j); an extension speed moves outboard points along its axis. This gives
+// axis h_j (in N, the same for every body it moves), so Omega col j = h_j in N (C_B_N h_j in the
+// body frame) and V col j = h_j x (r - p_j); an extension speed moves outboard points along its
+// axis. This gives
 // the same matrices as the recursive Eqs. 12 and 20 (tests compare the two, and both with finite
 // differences).
 //
@@ -108,15 +109,18 @@ struct BodyKinematics {
   PointKinematics origin;         // the root's CG, or the inboard joint point
   PointKinematics cg;
   SpeedColumns<NU> columns;                   // what the compact matrices below hold
-  Mat<3, NU> Omega_c_B = Mat<3, NU>::Zero();  // compact Omega, body frame
+  Mat<3, NU> Omega_c_N = Mat<3, NU>::Zero();  // compact Omega in N: the axes h_j
   Mat<3, NU> V_c_N = Mat<3, NU>::Zero();      // compact V of the CG, N (translation implicit)
 };
 
-/// The full 3 x n_u partial angular velocity matrix of a body (reports, tests, references).
+/// The full 3 x n_u partial angular velocity matrix of a body in its frame, Eq. 12 (reports,
+/// tests, references).
 template <int NU>
 Mat<3, NU> dense_Omega_B(const BodyKinematics<NU>& b) {
   Mat<3, NU> out = Mat<3, NU>::Zero();
-  for (int a = 0; a < b.columns.omega_count; ++a) out.col(b.columns.omega[a]) = b.Omega_c_B.col(a);
+  for (int a = 0; a < b.columns.omega_count; ++a) {
+    out.col(b.columns.omega[a]) = b.C_N_B.transpose() * b.Omega_c_N.col(a);
+  }
   return out;
 }
 
@@ -140,13 +144,9 @@ struct ChainPlan {
     Axis axis = Axis::kX;
     double scale = 0.0;
   };
-  /// Sources of a compact Omega column.
-  static constexpr int kInherited = -1;  // an ancestor's speed: C_B_N h_j
-  static constexpr int kRootRate = -2;   // the root's own rate: a unit vector
   struct Body {
     SpeedColumns<NU> columns;
-    // Compact Omega column a: own joint's Gamma column (>= 0), kRootRate or kInherited.
-    std::array<int, NU> omega_source{};
+    int own_rate = 0, own_rate_count = 0;  // the rotation speeds of the body's own joint
     // Compact V column a: the body whose origin the rotation speed pivots about, or -1 for an
     // extension column (built from `extension` terms).
     std::array<int, NU> v_pivot_body{};
@@ -191,7 +191,6 @@ constexpr void sort_columns(typename ChainPlan<NU, NB>::Body& body) {
   for (int a = 1; a < c.omega_count; ++a) {
     for (int e = a; e > 0 && c.omega[e - 1] > c.omega[e]; --e) {
       std::swap(c.omega[e - 1], c.omega[e]);
-      std::swap(body.omega_source[e - 1], body.omega_source[e]);
     }
   }
   std::array<int, NU> order{};
@@ -253,10 +252,9 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       }
       claim_rotation(k, joint.rate_index, 3);
       translation = joint.velocity_index;
-      for (int i = 0; i < 3; ++i) {
-        c.omega[c.omega_count] = joint.rate_index + i;
-        b.omega_source[c.omega_count++] = ChainPlan<NU, NB>::kRootRate;
-      }
+      b.own_rate = joint.rate_index;
+      b.own_rate_count = 3;
+      for (int i = 0; i < 3; ++i) c.omega[c.omega_count++] = joint.rate_index + i;
       // The root rotates about its CG, so its own rates leave its V empty.
     } else {
       if (k == 0) throw std::invalid_argument("chain: the first body must be the free root");
@@ -268,14 +266,11 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       }
       claim_rotation(k, joint.rate_index, joint.rotation.count);
       const auto& parent = plan.bodies[joint.parent].columns;
-      for (int a = 0; a < parent.omega_count; ++a) {
-        c.omega[c.omega_count] = parent.omega[a];
-        b.omega_source[c.omega_count++] = ChainPlan<NU, NB>::kInherited;
-      }
-      for (int g = 0; g < joint.rotation.count; ++g) {
-        c.omega[c.omega_count] = joint.rate_index + g;
-        b.omega_source[c.omega_count++] = g;
-      }
+      for (int a = 0; a < parent.omega_count; ++a) c.omega[c.omega_count++] = parent.omega[a];
+      b.own_rate = joint.rate_index;
+      b.own_rate_count = joint.rotation.count;
+      for (int g = 0; g < joint.rotation.count; ++g)
+        c.omega[c.omega_count++] = joint.rate_index + g;
       // Every rotation speed above the body moves its CG about that speed's joint point.
       for (int a = 0; a < c.omega_count; ++a) {
         c.v[c.v_count] = c.omega[a];
@@ -429,17 +424,10 @@ void evaluate_chain(ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geo
             term.scale * out[term.frame_body].C_N_B.col(static_cast<int>(term.axis));
       });
     }
-    // Omega columns (Eq. 12): own axes directly, inherited ones as C_B_N h_j.
+    // Omega columns (Eq. 12) in N: the axes of every rotation speed above the body.
     math::static_for<0, c.omega_count>([&](auto ac) {
       constexpr int a = decltype(ac)::value;
-      constexpr int source = plan.omega_source[a];
-      if constexpr (source >= 0) {
-        b.Omega_c_B.col(a) = b.joint.Gamma.col(source);
-      } else if constexpr (source == Plan::kRootRate) {
-        b.Omega_c_B.col(a) = Vec3::Unit(c.omega[a] - joint.rate_index);
-      } else {
-        b.Omega_c_B.col(a).noalias() = b.C_N_B.transpose() * h_N[c.omega[a]];
-      }
+      b.Omega_c_N.col(a) = h_N[c.omega[a]];
     });
   });
 }

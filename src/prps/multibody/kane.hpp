@@ -59,15 +59,34 @@ using KinematicsOf = std::array<BodyKinematics<Topology::kNu>, Topology::kNb>;
 
 }  // namespace detail
 
+namespace detail {
+
+/// Sums per-body quantities over subtrees, in place: after the call x[k] holds the sum over body
+/// k and every body outboard of it (children come after their parents, so one reverse pass).
+template <const auto& Topo, class T>
+void sum_over_subtrees(std::array<T, std::remove_cvref_t<decltype(Topo)>::kNb>& x) {
+  constexpr int NB = std::remove_cvref_t<decltype(Topo)>::kNb;
+  math::static_for<0, NB - 1>([&](auto ic) {
+    constexpr int k = NB - 1 - decltype(ic)::value;
+    x[Topo.bodies[k].joint.parent] += x[k];
+  });
+}
+
+}  // namespace detail
+
 /// Generalized mass matrix sum_k Omega_k^T I_k Omega_k + V_k^T m_k V_k (left side of Eq. 3) for
 /// the topology `Topo` (chain.hpp).
 ///
-/// Works on each body's compact columns (SpeedColumns): the lower triangle of Omega^T (I Omega)
-/// and m V^T V over the non-zero columns only, and the root's identity translation columns in
-/// closed form (m on the diagonal, m V in the cross terms), then mirrors. The column lists are
-/// compile-time constants, so every product is unrolled at a fixed address of M. Same sums as
-/// the dense products (assemble_mass_matrix_dense) to round-off, in a fixed order
-/// (deterministic); measured against them in bench/bench_eom.cpp (BM_MassMatrix*).
+/// Rotational part, grouped by subtree: a rotation speed j has the same axis h_j (in N) in every
+/// body outboard of its joint, so sum_k Omega_k,i^T I_k Omega_k,j = h_i^T Ic h_j, Ic the sum of
+/// C_N_Bk I_k C_Bk_N over the bodies both speeds move (the subtree of the deeper joint). That is
+/// 36 dot products for the PRPS's 8 rotation speeds instead of 57 per-body ones, and no body-frame
+/// Omega is needed. Translational part per body over the compact V columns, with the root's
+/// identity translation columns in closed form (m on the diagonal, m V in the cross terms). Lower
+/// triangle, then mirrored. Every column index is a compile-time constant, so the products are
+/// unrolled at fixed addresses of M. Same sums as the dense products (assemble_mass_matrix_dense)
+/// to round-off, in a fixed order (deterministic); measured against them in bench/bench_eom.cpp
+/// (BM_MassMatrix*).
 template <const auto& Topo>
 void assemble_mass_matrix(
     const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
@@ -77,20 +96,34 @@ void assemble_mass_matrix(
   constexpr int NU = Topology::kNu, NB = Topology::kNb;
   using math::static_for;
   M.setZero();
+  std::array<Mat3, NB> I_sub_N;  // inertia of each subtree about its own CGs, N components
+  static_for<0, NB>([&](auto kc) {
+    constexpr int k = decltype(kc)::value;
+    const Mat3& C = kin[k].C_N_B;
+    I_sub_N[k].noalias() = C * inertia[k].inertia_B * C.transpose();
+  });
+  detail::sum_over_subtrees<Topo>(I_sub_N);
   static_for<0, NB>([&](auto kc) {
     constexpr int k = decltype(kc)::value;
     constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
     const BodyKinematics<NU>& b = kin[k];
-    const Mat3& I = inertia[k].inertia_B;
-    const double m = inertia[k].mass_kg;
-    static_for<0, c.omega_count>([&](auto ac) {
-      constexpr int a = decltype(ac)::value;
-      const Vec3 I_w_a = I * b.Omega_c_B.col(a);
-      static_for<a, c.omega_count>([&](auto ec) {
-        constexpr int e = decltype(ec)::value;  // omega[e] >= omega[a]: lower triangle
-        M(c.omega[e], c.omega[a]) += b.Omega_c_B.col(e).dot(I_w_a);
-      });
+    // Rotation: pairs (i, j) with j a speed of this body's joint and i any speed above or at it.
+    static_for<0, c.omega_count>([&](auto jc) {
+      constexpr int aj = decltype(jc)::value;
+      constexpr int j = c.omega[aj];
+      if constexpr (Topo.plan.speed_owner[j] == k) {
+        const Vec3 f = I_sub_N[k] * b.Omega_c_N.col(aj);
+        static_for<0, c.omega_count>([&](auto ic) {
+          constexpr int ai = decltype(ic)::value;
+          constexpr int i = c.omega[ai];
+          if constexpr (Topo.plan.speed_owner[i] != k || i <= j) {
+            M(i > j ? i : j, i > j ? j : i) += b.Omega_c_N.col(ai).dot(f);
+          }
+        });
+      }
     });
+    // Translation of the CG.
+    const double m = inertia[k].mass_kg;
     static_for<0, c.v_count>([&](auto ac) {
       constexpr int a = decltype(ac)::value;
       const Vec3 mV_a = m * b.V_c_N.col(a);
@@ -129,7 +162,9 @@ void assemble_mass_matrix_dense(const std::array<BodyKinematics<NU>, NB>& kin,
   }
 }
 
-/// Right side of Eq. 3: generalized active forces plus the velocity-only inertia terms.
+/// Right side of Eq. 3: generalized active forces plus the velocity-only inertia terms. The
+/// moments enter grouped by subtree like the mass matrix: sum_k Omega_k,j^T M_k = h_j . (sum of
+/// C_N_Bk M_k over the bodies outboard of speed j's joint).
 template <const auto& Topo>
 void assemble_rhs(const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
                   const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
@@ -139,6 +174,7 @@ void assemble_rhs(const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>
   constexpr int NU = Topology::kNu, NB = Topology::kNb;
   using math::static_for;
   rhs.setZero();
+  std::array<Vec3, NB> moment_sub_N;
   static_for<0, NB>([&](auto kc) {
     constexpr int k = decltype(kc)::value;
     constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
@@ -147,18 +183,26 @@ void assemble_rhs(const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>
     const Vec3& w = b.w_NB_B;
     const Vec3 moment = loads[k].moment_B - in.inertia_B * b.alpha_r_B - in.inertia_rate_B * w -
                         w.cross(in.inertia_B * w);
+    moment_sub_N[k].noalias() = b.C_N_B * moment;
     const Vec3 force = loads[k].force_N -
                        in.mass_rate_kg_per_s * (b.cg.v_N - in.mass_rate_reference_velocity_N) -
                        in.mass_kg * b.cg.a_r_N;
-    static_for<0, c.omega_count>([&](auto ac) {
-      constexpr int a = decltype(ac)::value;
-      rhs[c.omega[a]] += b.Omega_c_B.col(a).dot(moment);
-    });
     static_for<0, c.v_count>([&](auto ac) {
       constexpr int a = decltype(ac)::value;
       rhs[c.v[a]] += b.V_c_N.col(a).dot(force);
     });
     rhs.template segment<3>(c.translation) += force;
+  });
+  detail::sum_over_subtrees<Topo>(moment_sub_N);
+  static_for<0, NB>([&](auto kc) {
+    constexpr int k = decltype(kc)::value;
+    constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
+    static_for<0, c.omega_count>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      if constexpr (Topo.plan.speed_owner[c.omega[a]] == k) {
+        rhs[c.omega[a]] += kin[k].Omega_c_N.col(a).dot(moment_sub_N[k]);
+      }
+    });
   });
 }
 
