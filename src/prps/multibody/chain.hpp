@@ -317,7 +317,7 @@ Vec3 carry_point(const BodyKinematics<NU>& body, const Vec3& alpha_r_N, const Ve
     constexpr int axis = static_cast<int>(Spec.extension_axis);
     Vec3 rho_B = offset_B;
     rho_B[axis] += Spec.extension_scale * q[Spec.extension_index];
-    const Vec3 rho_N = body.C_N_B * rho_B;
+    Vec3 rho_N = body.C_N_B * rho_B;
     const Vec3 rho_dot_N = (Spec.extension_scale * u[Spec.extension_index]) * body.C_N_B.col(axis);
     const Vec3 w_x_rho = w.cross(rho_N);
     out.r_N = body.origin.r_N + rho_N;
@@ -325,7 +325,7 @@ Vec3 carry_point(const BodyKinematics<NU>& body, const Vec3& alpha_r_N, const Ve
     out.a_r_N = body.origin.a_r_N + alpha_r_N.cross(rho_N) + w.cross(w_x_rho + 2.0 * rho_dot_N);
     return rho_N;
   } else {
-    const Vec3 rho_N = body.C_N_B * offset_B;
+    Vec3 rho_N = body.C_N_B * offset_B;
     const Vec3 w_x_rho = w.cross(rho_N);
     out.r_N = body.origin.r_N + rho_N;
     out.v_N = body.origin.v_N + w_x_rho;
