@@ -141,6 +141,18 @@ AtmosphereSample Atmosphere::sample_geopotential(double h) const {
   return out;
 }
 
+std::array<double, 8> Atmosphere::layer_bases_m(int& count) const {
+  static_assert(kMaxLayers <= 8);
+  std::array<double, 8> out{};
+  count = 0;
+  for (int i = 1; i < layer_count_; ++i) {
+    const double H = layers_[i].base_geopotential_m;
+    // US76: h = r0 H / (r0 - H), the inverse of H = r0 h / (r0 + h).
+    out[count++] = uses_geopotential_ ? kUS76EarthRadius_m * H / (kUS76EarthRadius_m - H) : H;
+  }
+  return out;
+}
+
 AtmosphereSample Atmosphere::sample(double altitude_m) const {
   if (!uses_geopotential_) return sample_geopotential(altitude_m);
   // US76: geopotential H = r0 h / (r0 + h), dH/dh = (r0 / (r0 + h))².

@@ -57,6 +57,10 @@ class Atmosphere {
 
   AtmosphereKind kind() const { return kind_; }
 
+  /// Geometric altitudes of the layer bases above the first (where the temperature lapse changes
+  /// and the density's derivatives jump), in increasing order; `count` is set to how many.
+  std::array<double, 8> layer_bases_m(int& count) const;
+
  private:
   struct Layer {
     double base_geopotential_m;

@@ -24,6 +24,10 @@ PrpsModel::PrpsModel(const PrpsParams& params)
     : params_(params),
       atmosphere_(params.environment.atmosphere, params.environment.tropical),
       wind_(make_wind(params.environment)) {
+  if (params_.environment.atmosphere != models::AtmosphereKind::kNone &&
+      !params_.environment.constant_density_kg_per_m3) {
+    density_table_.emplace(atmosphere_);
+  }
   if (params_.parachute.canopy) canopy_.emplace(*params_.parachute.canopy);
   if (params_.parachute.inflation) inflation_.emplace(*params_.parachute.inflation);
   if (params_.aero.payload) models::validate(*params_.aero.payload);
@@ -41,6 +45,12 @@ models::AtmosphereSample PrpsModel::air(double altitude_m) const {
     return s;
   }
   return atmosphere_.sample(altitude_m);
+}
+
+models::DensitySample PrpsModel::density(double altitude_m) const {
+  if (density_table_) return density_table_->at(altitude_m, atmosphere_);
+  const models::AtmosphereSample s = air(altitude_m);
+  return {s.density_kg_per_m3, s.density_gradient_kg_per_m4};
 }
 
 namespace {
@@ -64,11 +74,11 @@ double update_canopy(const PrpsModel& model, const multibody::BodyKinematics<kNu
   ModelInputs& in = ws.inputs;
   const models::CanopyModel& canopy = *model.canopy();
   const double h_J2 = parachute.origin.r_N.x(), x3 = parachute.C_N_B(0, 0);
-  const double rho_j2 = model.air(h_J2).density_kg_per_m3;
+  const double rho_j2 = model.density(h_J2).density_kg_per_m3;
   const double lcm_guess = canopy.cm_distance_m(in.f_inf, rho_j2);
-  const models::AtmosphereSample at_cg = model.air(h_J2 + lcm_guess * x3);
+  const models::DensitySample at_cg = model.density(h_J2 + lcm_guess * x3);
   in.density_kg_per_m3[kParachute] = at_cg.density_kg_per_m3;
-  in.density_gradient_parachute_kg_per_m4 = at_cg.density_gradient_kg_per_m4;
+  in.density_gradient_parachute_kg_per_m4 = at_cg.gradient_kg_per_m4;
   in.canopy = canopy.evaluate(in.f_inf, in.density_kg_per_m3[kParachute]);
   return in.canopy.cm_distance_m;
 }
@@ -106,7 +116,7 @@ void update_mass_rates(const PrpsModel& model, Workspace& ws) {
   const auto& o3 = ws.kin[kParachute].cg;
   if (!model.canopy()) {
     in.density_rate_parachute_kg_per_m3_s =
-        model.air(o3.r_N.x()).density_gradient_kg_per_m4 * o3.v_N.x();
+        model.density(o3.r_N.x()).gradient_kg_per_m4 * o3.v_N.x();
     return;
   }
   in.density_rate_parachute_kg_per_m3_s = in.density_gradient_parachute_kg_per_m4 * o3.v_N.x();
@@ -159,7 +169,7 @@ void update_air(const PrpsModel& model, Workspace& ws) {
   for (int k : {kPayload, kParachute}) {
     const double h = ws.kin[k].cg.r_N.x();
     if (k != kParachute || !model.canopy())
-      in.density_kg_per_m3[k] = model.air(h).density_kg_per_m3;
+      in.density_kg_per_m3[k] = model.density(h).density_kg_per_m3;
     in.wind_N[k] = model.wind().velocity_N(h);
   }
 }
@@ -217,8 +227,8 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
     const Vec3 ref_from_cg_B = b3.C_N_B.transpose() * (r_ref_N - b3.cg.r_N);
     in.aero_force_parachute_N = b3.C_N_B * in.aero_parachute.force_B_N;
     add_load(ws, kParachute, kAero,
-             {in.aero_force_parachute_N,
-              in.aero_parachute.moment_ref_B_Nm + ref_from_cg_B.cross(in.aero_parachute.force_B_N)});
+             {in.aero_force_parachute_N, in.aero_parachute.moment_ref_B_Nm +
+                                             ref_from_cg_B.cross(in.aero_parachute.force_B_N)});
   }
 }
 
