@@ -70,7 +70,7 @@ void mass_matrix_bench(benchmark::State& state) {
     if constexpr (kBlockAware) {
       multibody::assemble_mass_matrix<system::kPrpsTopology>(ws.kin, ws.inertia, M);
     } else {
-      multibody::assemble_mass_matrix_dense<system::kNu, system::kNb>(ws.kin, ws.inertia, M);
+      multibody::assemble_mass_matrix_dense<system::kPrpsTopology>(ws.kin, ws.inertia, M);
     }
     benchmark::DoNotOptimize(M.data());
   }

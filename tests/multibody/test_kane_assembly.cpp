@@ -17,12 +17,9 @@ TEST(KaneAssembly, BlockAwareMassMatrixEqualsDenseProducts) {
   const system::PrpsModel model(test::srb_params());
   system::Workspace ws;
   for (int trial = 0; trial < 20; ++trial) {
-    system::QVec q;
-    system::UVec u;
-    test::random_state(rng, q, u);
-    system::evaluate(model, 0.0, q, u, ws);
+    test::evaluate_at_random_state(rng, model, ws);
     Mat<12, 12> dense;
-    assemble_mass_matrix_dense<12, 3>(ws.kin, ws.inertia, dense);
+    assemble_mass_matrix_dense<system::kPrpsTopology>(ws.kin, ws.inertia, dense);
     EXPECT_LT((ws.kane.mass_matrix - dense).cwiseAbs().maxCoeff(),
               1e-12 * dense.cwiseAbs().maxCoeff());
   }
@@ -52,10 +49,7 @@ TEST(KaneAssembly, CompactColumnsAgreeWithTheRecursiveEquations) {
   const system::PrpsModel model(test::srb_params());
   system::Workspace ws;
   for (int trial = 0; trial < 10; ++trial) {
-    system::QVec q;
-    system::UVec u;
-    test::random_state(rng, q, u);
-    system::evaluate(model, 0.0, q, u, ws);
+    test::evaluate_at_random_state(rng, model, ws);
     const auto& kin = ws.kin;
     std::array<Mat<3, 12>, 3> Omega, V_origin, V_cg;
     Omega[0].setZero();
@@ -85,8 +79,12 @@ TEST(KaneAssembly, CompactColumnsAgreeWithTheRecursiveEquations) {
     }
     for (int k = 0; k < 3; ++k) {
       const double scale = 1.0 + V_cg[k].cwiseAbs().maxCoeff();
-      EXPECT_LT((dense_Omega_B(kin[k]) - Omega[k]).cwiseAbs().maxCoeff(), 1e-13) << "body " << k;
-      EXPECT_LT((dense_V_N(kin[k]) - V_cg[k]).cwiseAbs().maxCoeff(), 1e-12 * scale) << "body " << k;
+      EXPECT_LT((dense_Omega_B<system::kPrpsTopology>(kin, k) - Omega[k]).cwiseAbs().maxCoeff(),
+                1e-13)
+          << "body " << k;
+      EXPECT_LT((dense_V_N<system::kPrpsTopology>(kin, k) - V_cg[k]).cwiseAbs().maxCoeff(),
+                1e-12 * scale)
+          << "body " << k;
     }
   }
 }
@@ -101,10 +99,7 @@ TEST(KaneAssembly, SchurSolveEqualsLuOnPrpsSystems) {
     const system::PrpsModel model(params);
     system::Workspace ws;
     for (int trial = 0; trial < 20; ++trial) {
-      system::QVec q;
-      system::UVec u;
-      test::random_state(rng, q, u);
-      system::evaluate(model, 0.0, q, u, ws);
+      test::evaluate_at_random_state(rng, model, ws);
       const auto& M = ws.kane.mass_matrix;
       const Mat3 translation_block = M.block<3, 3>(system::kX0, system::kX0);
       EXPECT_TRUE(translation_block == Mat3::Identity() * M(system::kX0, system::kX0));

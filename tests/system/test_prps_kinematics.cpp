@@ -75,14 +75,16 @@ TEST_P(PrpsKinematics, PartialVelocitiesMatchFiniteDifferences) {
   for (int k = 0; k < kNb; ++k) {
     // Eq. 20: v = V u against d r / dt.
     const Vec3 v_fd = (plus.r_N[k] - minus.r_N[k]) / (2 * h);
-    EXPECT_LT((multibody::dense_V_N(kin[k]) * u - v_fd).norm(), 1e-6 * (1 + v_fd.norm()))
+    EXPECT_LT((multibody::dense_V_N<kPrpsTopology>(kin, k) * u - v_fd).norm(),
+              1e-6 * (1 + v_fd.norm()))
         << "body " << k;
-    EXPECT_LT((multibody::dense_V_N(kin[k]) * u - kin[k].cg.v_N).norm(), 1e-10);
+    EXPECT_LT((multibody::dense_V_N<kPrpsTopology>(kin, k) * u - kin[k].cg.v_N).norm(), 1e-10);
     // Eq. 12: omega = Omega u against C^T dC/dt.
     const Mat3 dC = (plus.C_N_B[k] - minus.C_N_B[k]) / (2 * h);
     const Vec3 w_fd = vee(kin[k].C_N_B.transpose() * dC);
-    EXPECT_LT((multibody::dense_Omega_B(kin[k]) * u - w_fd).norm(), 1e-7) << "body " << k;
-    EXPECT_LT((multibody::dense_Omega_B(kin[k]) * u - kin[k].w_NB_B).norm(), 1e-12);
+    EXPECT_LT((multibody::dense_Omega_B<kPrpsTopology>(kin, k) * u - w_fd).norm(), 1e-7)
+        << "body " << k;
+    EXPECT_LT((multibody::dense_Omega_B<kPrpsTopology>(kin, k) * u - kin[k].w_NB_B).norm(), 1e-12);
   }
 }
 
@@ -104,11 +106,11 @@ TEST_P(PrpsKinematics, RemainderAccelerationsMatchFiniteDifferences) {
   for (int k = 0; k < kNb; ++k) {
     // Eq. 21: a = V udot + a_r against d v / dt.
     const Vec3 a_fd = (plus.v_N[k] - minus.v_N[k]) / (2 * h);
-    const Vec3 a = multibody::dense_V_N(kin[k]) * udot + kin[k].cg.a_r_N;
+    const Vec3 a = multibody::dense_V_N<kPrpsTopology>(kin, k) * udot + kin[k].cg.a_r_N;
     EXPECT_LT((a - a_fd).norm(), 1e-5 * (1 + a_fd.norm())) << "body " << k;
     // Eq. 13: alpha = Omega udot + alpha_r against d omega / dt (body components).
     const Vec3 alpha_fd = (plus.w_B[k] - minus.w_B[k]) / (2 * h);
-    const Vec3 alpha = multibody::dense_Omega_B(kin[k]) * udot + kin[k].alpha_r_B;
+    const Vec3 alpha = multibody::dense_Omega_B<kPrpsTopology>(kin, k) * udot + kin[k].alpha_r_B;
     EXPECT_LT((alpha - alpha_fd).norm(), 1e-7 * (1 + alpha_fd.norm())) << "body " << k;
   }
 }

@@ -6,8 +6,9 @@
 
 namespace prps::math {
 
-/// Calls f(std::integral_constant<int, I>{}) for I = Begin .. End - 1, in order. A fold over an
-/// index sequence rather than recursion, so that no instantiation is left out of line.
+/// Calls f(std::integral_constant<int, I>{}) for I = Begin .. End - 1, in order: a fold over an
+/// index sequence rather than recursion, one call level per loop (the compiler may still keep a
+/// large loop body out of line; the indices inside it are constants either way).
 template <int Begin, int End, class F>
 [[gnu::always_inline]] inline void static_for(F&& f) {
   if constexpr (Begin < End) {

@@ -84,18 +84,21 @@ void Atmosphere::add_layer(double base_geopotential_m, double lapse_K_per_m) {
   const Layer& below = layers_[layer_count_ - 1];
   const double dh = base_geopotential_m - below.base_geopotential_m;
   const double temperature = below.base_temperature_K + below.lapse_K_per_m * dh;
-  double pressure = 0.0;
-  if (below.lapse_K_per_m == 0.0) {
-    pressure = below.base_pressure_Pa *
-               std::exp(-gravity_m_per_s2_ * dh / (gas_constant_J_per_kg_K_ * temperature));
-  } else {
-    pressure = below.base_pressure_Pa *
-               std::pow(temperature / below.base_temperature_K,
-                        -gravity_m_per_s2_ / (gas_constant_J_per_kg_K_ * below.lapse_K_per_m));
-  }
+  const double pressure = pressure_in_layer(below, dh, temperature);
   layers_[layer_count_] = {base_geopotential_m, temperature, lapse_K_per_m, pressure};
   layer_constants(layers_[layer_count_]);
   ++layer_count_;
+}
+
+double Atmosphere::pressure_in_layer(const Layer& layer, double dh, double temperature) const {
+  // Hydrostatic equilibrium of a perfect gas: dp/dH = -ρ g, ρ = p / (R T).
+  if (layer.lapse_K_per_m == 0.0) {
+    return layer.base_pressure_Pa *
+           std::exp(-gravity_m_per_s2_ * dh / (gas_constant_J_per_kg_K_ * temperature));
+  }
+  // (T/T_b)^n as exp(n ln(T/T_b)): the same value to a few ulps at two thirds of pow's cost.
+  return layer.base_pressure_Pa *
+         std::exp(layer.exponent * std::log(temperature * layer.inv_base_temperature));
 }
 
 void Atmosphere::layer_constants(Layer& layer) const {
@@ -117,22 +120,12 @@ AtmosphereSample Atmosphere::sample_geopotential(double h) const {
   const double gas_r = gas_constant_J_per_kg_K_;
   const double dh = h - layer.base_geopotential_m;
 
-  // Hydrostatic equilibrium of a perfect gas: dp/dH = -ρ g, ρ = p / (R T).
   const double temperature = layer.base_temperature_K + layer.lapse_K_per_m * dh;
-  double pressure = 0.0;
-  double dlnrho_dh = 0.0;
-  if (layer.lapse_K_per_m == 0.0) {
-    pressure = layer.base_pressure_Pa * std::exp(-g * dh / (gas_r * temperature));
-    dlnrho_dh = -g / (gas_r * temperature);
-  } else {
-    // (T/T_b)^n as exp(n ln(T/T_b)): the same value to a few ulps at two thirds of pow's cost
-    // (three samples per evaluation of the SRB case).
-    const double exponent = layer.exponent;
-    pressure = layer.base_pressure_Pa *
-               std::exp(exponent * std::log(temperature * layer.inv_base_temperature));
-    // ρ ∝ T^(exponent - 1), dT/dH = lapse.
-    dlnrho_dh = (exponent - 1.0) * layer.lapse_K_per_m / temperature;
-  }
+  const double pressure = pressure_in_layer(layer, dh, temperature);
+  // ρ ∝ T^(n - 1) with dT/dH = lapse in a gradient layer; ρ ∝ exp(-g H / (R T)) if isothermal.
+  const double dlnrho_dh = layer.lapse_K_per_m == 0.0
+                               ? -g / (gas_r * temperature)
+                               : (layer.exponent - 1.0) * layer.lapse_K_per_m / temperature;
   out.temperature_K = temperature;
   out.pressure_Pa = pressure;
   out.density_kg_per_m3 = pressure / (gas_r * temperature);

@@ -75,6 +75,8 @@ class Atmosphere {
 
   void add_layer(double base_geopotential_m, double lapse_K_per_m);
   void layer_constants(Layer& layer) const;
+  /// Pressure at dh above the base of `layer`, where the temperature is `temperature`.
+  double pressure_in_layer(const Layer& layer, double dh, double temperature) const;
 
   AtmosphereKind kind_;
   bool uses_geopotential_ = false;

@@ -46,6 +46,30 @@ ScalePowers scale_powers(CanopyScaling scaling, double f) {
   return {1.0, 1.0, 0.0, 1.0, 0.0};
 }
 
+// Eqs. 17-18 at one inflation and density: what both evaluate() and cm_distance_m() need.
+struct MassCentre {
+  double r2;                // r²
+  double included_mass_kg;  // mI = (2/3)ρπr²h
+  double lines_root;        // √(Ls² − r²) = 2 Lcms
+  double m_total;           // mL + mC + mI
+  double cm_distance_m;     // Lcm
+};
+
+MassCentre mass_centre(const CanopyParams& p, double steady_volume_m3, const ScalePowers& sp,
+                       double rho) {
+  MassCentre c{};
+  c.r2 = p.steady_radius_m * p.steady_radius_m * sp.s2;
+  c.included_mass_kg = rho * steady_volume_m3 * sp.s3;
+  // Eq. 18: Lcms = ½Ls·cos(asin(r/Ls)) = ½√(Ls² − r²).
+  c.lines_root = std::sqrt(p.line_length_m * p.line_length_m - c.r2);
+  // Eq. 17: Lcm = (mL·Lcms + (mC + mI)·L1)/(mL + mC + mI).
+  c.m_total = p.lines_mass_kg + p.canopy_mass_kg + c.included_mass_kg;
+  c.cm_distance_m = (p.lines_mass_kg * (0.5 * c.lines_root) +
+                     (p.canopy_mass_kg + c.included_mass_kg) * p.canopy_cm_distance_m) /
+                    c.m_total;
+  return c;
+}
+
 }  // namespace
 
 double apparent_mass_alpha0(double radius_m, double height_m) {
@@ -127,15 +151,8 @@ void CanopyModel::check_domain(double f_inf, double rho) const {
 
 double CanopyModel::cm_distance_m(double f_inf, double rho) const {
   check_domain(f_inf, rho);
-  const CanopyParams& p = params_;
-  const ScalePowers sp = scale_powers(p.scaling, f_inf);
-  const double r2 = p.steady_radius_m * p.steady_radius_m * sp.s2;
-  const double m_included = rho * steady_volume_m3_ * sp.s3;
-  // Eqs. 17-18, the same expressions as evaluate() so that both give the same bits.
-  const double lines_cm = 0.5 * std::sqrt(p.line_length_m * p.line_length_m - r2);
-  const double m_total = p.lines_mass_kg + p.canopy_mass_kg + m_included;
-  return (p.lines_mass_kg * lines_cm + (p.canopy_mass_kg + m_included) * p.canopy_cm_distance_m) /
-         m_total;
+  return mass_centre(params_, steady_volume_m3_, scale_powers(params_.scaling, f_inf), rho)
+      .cm_distance_m;
 }
 
 CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
@@ -143,9 +160,10 @@ CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
   check_domain(f_inf, rho);
   CanopyProperties out;
   const ScalePowers sp = scale_powers(p.scaling, f_inf);
+  const MassCentre centre = mass_centre(p, steady_volume_m3_, sp, rho);
   const double rss2 = p.steady_radius_m * p.steady_radius_m;
   const double hss2 = p.steady_height_m * p.steady_height_m;
-  const double r2 = rss2 * sp.s2;
+  const double r2 = centre.r2;
   const double dr2_df = rss2 * sp.ds2_df;
   const double mc = p.canopy_mass_kg, ml = p.lines_mass_kg, l1 = p.canopy_cm_distance_m;
   const double ls2 = p.line_length_m * p.line_length_m;
@@ -156,7 +174,7 @@ CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
   out.line_half_angle_rad = std::asin(out.radius_m / p.line_length_m);
 
   // Included air mI = (2/3)ρπr²h.
-  out.included_mass_kg = rho * steady_volume_m3_ * sp.s3;
+  out.included_mass_kg = centre.included_mass_kg;
   out.included_mass = {rho * steady_volume_m3_ * sp.ds3_df, steady_volume_m3_ * sp.s3};
 
   // Eq. 35a: m3A = α0/(2−α0)·(2/3)ρπr²h (α0 depends on r/h only, so it is constant here).
@@ -164,14 +182,12 @@ CanopyProperties CanopyModel::evaluate(double f_inf, double rho) const {
   out.apparent_mass_kg = ka * out.included_mass_kg;
   out.apparent_mass = {ka * out.included_mass.d_df, ka * out.included_mass.d_drho};
 
-  // Eq. 18: Lcms = ½Ls·cos(asin(r/Ls)) = ½√(Ls² − r²).
-  const double root = std::sqrt(ls2 - r2);
+  // Eqs. 17-18 (mass_centre) and the sensitivities of Lcms and Lcm.
+  const double root = centre.lines_root;
   out.lines_cm_distance_m = 0.5 * root;
   const double dlcms_df = -0.25 * dr2_df / root;
-
-  // Eq. 17: Lcm = (mL·Lcms + (mC + mI)·L1)/(mL + mC + mI).
-  const double m_total = ml + mc + out.included_mass_kg;
-  out.cm_distance_m = (ml * out.lines_cm_distance_m + (mc + out.included_mass_kg) * l1) / m_total;
+  const double m_total = centre.m_total;
+  out.cm_distance_m = centre.cm_distance_m;
   const double arm = l1 - out.cm_distance_m;  // L1 − Lcm
   out.cm_distance = {(ml * dlcms_df + out.included_mass.d_df * arm) / m_total,
                      out.included_mass.d_drho * arm / m_total};

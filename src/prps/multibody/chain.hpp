@@ -108,30 +108,11 @@ struct BodyKinematics {
   EulerJointState joint;          // the joint's own rotation, Gamma and rate term
   PointKinematics origin;         // the root's CG, or the inboard joint point
   PointKinematics cg;
-  SpeedColumns<NU> columns;                   // what the compact matrices below hold
+  // Compact partial matrices; which speeds their columns stand for is the topology's
+  // plan.bodies[k].columns (SpeedColumns).
   Mat<3, NU> Omega_c_N = Mat<3, NU>::Zero();  // compact Omega in N: the axes h_j
   Mat<3, NU> V_c_N = Mat<3, NU>::Zero();      // compact V of the CG, N (translation implicit)
 };
-
-/// The full 3 x n_u partial angular velocity matrix of a body in its frame, Eq. 12 (reports,
-/// tests, references).
-template <int NU>
-Mat<3, NU> dense_Omega_B(const BodyKinematics<NU>& b) {
-  Mat<3, NU> out = Mat<3, NU>::Zero();
-  for (int a = 0; a < b.columns.omega_count; ++a) {
-    out.col(b.columns.omega[a]) = b.C_N_B.transpose() * b.Omega_c_N.col(a);
-  }
-  return out;
-}
-
-/// The full 3 x n_u partial velocity matrix of a body's CG.
-template <int NU>
-Mat<3, NU> dense_V_N(const BodyKinematics<NU>& b) {
-  Mat<3, NU> out = Mat<3, NU>::Zero();
-  for (int a = 0; a < b.columns.v_count; ++a) out.col(b.columns.v[a]) = b.V_c_N.col(a);
-  if (b.columns.translation >= 0) out.template middleCols<3>(b.columns.translation).setIdentity();
-  return out;
-}
 
 /// What make_chain works out once per topology: per body, its speed columns and how each column
 /// is built.
@@ -146,7 +127,6 @@ struct ChainPlan {
   };
   struct Body {
     SpeedColumns<NU> columns;
-    int own_rate = 0, own_rate_count = 0;  // the rotation speeds of the body's own joint
     // Compact V column a: the body whose origin the rotation speed pivots about, or -1 for an
     // extension column (built from `extension` terms).
     std::array<int, NU> v_pivot_body{};
@@ -165,6 +145,15 @@ struct ChainTopology {
   std::array<BodySpec, NB> bodies{};
   ChainPlan<NU, NB> plan{};
 };
+
+/// The sizes of a topology constant, for the signatures of the functions instantiated for it.
+template <const auto& Topo>
+inline constexpr int kNuOf = std::remove_cvref_t<decltype(Topo)>::kNu;
+template <const auto& Topo>
+inline constexpr int kNbOf = std::remove_cvref_t<decltype(Topo)>::kNb;
+/// The kinematics of every body of a topology.
+template <const auto& Topo>
+using KinematicsOf = std::array<BodyKinematics<kNuOf<Topo>>, kNbOf<Topo>>;
 
 namespace detail {
 
@@ -252,8 +241,6 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       }
       claim_rotation(k, joint.rate_index, 3);
       translation = joint.velocity_index;
-      b.own_rate = joint.rate_index;
-      b.own_rate_count = 3;
       for (int i = 0; i < 3; ++i) c.omega[c.omega_count++] = joint.rate_index + i;
       // The root rotates about its CG, so its own rates leave its V empty.
     } else {
@@ -267,8 +254,6 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       claim_rotation(k, joint.rate_index, joint.rotation.count);
       const auto& parent = plan.bodies[joint.parent].columns;
       for (int a = 0; a < parent.omega_count; ++a) c.omega[c.omega_count++] = parent.omega[a];
-      b.own_rate = joint.rate_index;
-      b.own_rate_count = joint.rotation.count;
       for (int g = 0; g < joint.rotation.count; ++g)
         c.omega[c.omega_count++] = joint.rate_index + g;
       // Every rotation speed above the body moves its CG about that speed's joint point.
@@ -344,14 +329,9 @@ Vec3 carry_point(const BodyKinematics<NU>& body, const Vec3& alpha_r_N, const Ve
 /// parachute's CG depends on the air density where it lies, Eq. 17), which is written back to
 /// `geometry`.
 template <const auto& Topo, class BeforeCg>
-void evaluate_chain(ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geometry,
-                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& q,
-                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& u,
-                    std::array<BodyKinematics<std::remove_cvref_t<decltype(Topo)>::kNu>,
-                               std::remove_cvref_t<decltype(Topo)>::kNb>& out,
-                    BeforeCg&& before_cg) {
-  using Topology = std::remove_cvref_t<decltype(Topo)>;
-  constexpr int NU = Topology::kNu, NB = Topology::kNb;
+void evaluate_chain(ChainGeometry<kNbOf<Topo>>& geometry, const Vec<kNuOf<Topo>>& q,
+                    const Vec<kNuOf<Topo>>& u, KinematicsOf<Topo>& out, BeforeCg&& before_cg) {
+  constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using Plan = ChainPlan<NU, NB>;
   std::array<Vec3, NU> h_N;         // axis of each rotation speed, N (shared by all it moves)
   std::array<Vec3, NB> origin_rel;  // body origins from the root's, N: no altitude in differences
@@ -362,7 +342,6 @@ void evaluate_chain(ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geo
     constexpr const typename Plan::Body& plan = Topo.plan.bodies[k];
     constexpr const SpeedColumns<NU>& c = plan.columns;
     BodyKinematics<NU>& b = out[k];
-    b.columns = c;
     if constexpr (joint.kind == JointSpec::Kind::kFree) {
       // Root: attitude from its Euler sequence, body rates and CG velocity are speeds (Eqs. 11a,
       // 19a); its axes are the columns of C_N_B.
@@ -432,15 +411,26 @@ void evaluate_chain(ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geo
   });
 }
 
-/// evaluate_chain with fixed CG offsets.
+/// The full 3 x n_u partial angular velocity matrix of body k in its frame, Eq. 12 (reports,
+/// tests, references).
 template <const auto& Topo>
-void evaluate_chain(const ChainGeometry<std::remove_cvref_t<decltype(Topo)>::kNb>& geometry,
-                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& q,
-                    const Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& u,
-                    std::array<BodyKinematics<std::remove_cvref_t<decltype(Topo)>::kNu>,
-                               std::remove_cvref_t<decltype(Topo)>::kNb>& out) {
-  auto g = geometry;
-  evaluate_chain<Topo>(g, q, u, out, [](int, const auto&, Vec3&) {});
+Mat<3, kNuOf<Topo>> dense_Omega_B(const KinematicsOf<Topo>& kin, int k) {
+  const SpeedColumns<kNuOf<Topo>>& c = Topo.plan.bodies[k].columns;
+  Mat<3, kNuOf<Topo>> out = Mat<3, kNuOf<Topo>>::Zero();
+  for (int a = 0; a < c.omega_count; ++a) {
+    out.col(c.omega[a]) = kin[k].C_N_B.transpose() * kin[k].Omega_c_N.col(a);
+  }
+  return out;
+}
+
+/// The full 3 x n_u partial velocity matrix of body k's CG, Eq. 20.
+template <const auto& Topo>
+Mat<3, kNuOf<Topo>> dense_V_N(const KinematicsOf<Topo>& kin, int k) {
+  const SpeedColumns<kNuOf<Topo>>& c = Topo.plan.bodies[k].columns;
+  Mat<3, kNuOf<Topo>> out = Mat<3, kNuOf<Topo>>::Zero();
+  for (int a = 0; a < c.v_count; ++a) out.col(c.v[a]) = kin[k].V_c_N.col(a);
+  out.template middleCols<3>(c.translation).setIdentity();
+  return out;
 }
 
 }  // namespace prps::multibody

@@ -54,9 +54,6 @@ void mirror_lower(Mat<NU, NU>& M) {
   });
 }
 
-template <class Topology>
-using KinematicsOf = std::array<BodyKinematics<Topology::kNu>, Topology::kNb>;
-
 }  // namespace detail
 
 namespace detail {
@@ -64,8 +61,8 @@ namespace detail {
 /// Sums per-body quantities over subtrees, in place: after the call x[k] holds the sum over body
 /// k and every body outboard of it (children come after their parents, so one reverse pass).
 template <const auto& Topo, class T>
-void sum_over_subtrees(std::array<T, std::remove_cvref_t<decltype(Topo)>::kNb>& x) {
-  constexpr int NB = std::remove_cvref_t<decltype(Topo)>::kNb;
+void sum_over_subtrees(std::array<T, kNbOf<Topo>>& x) {
+  constexpr int NB = kNbOf<Topo>;
   math::static_for<0, NB - 1>([&](auto ic) {
     constexpr int k = NB - 1 - decltype(ic)::value;
     x[Topo.bodies[k].joint.parent] += x[k];
@@ -88,12 +85,10 @@ void sum_over_subtrees(std::array<T, std::remove_cvref_t<decltype(Topo)>::kNb>& 
 /// to round-off, in a fixed order (deterministic); measured against them in bench/bench_eom.cpp
 /// (BM_MassMatrix*).
 template <const auto& Topo>
-void assemble_mass_matrix(
-    const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
-    const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
-    Mat<std::remove_cvref_t<decltype(Topo)>::kNu, std::remove_cvref_t<decltype(Topo)>::kNu>& M) {
-  using Topology = std::remove_cvref_t<decltype(Topo)>;
-  constexpr int NU = Topology::kNu, NB = Topology::kNb;
+void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
+                          const std::array<BodyInertia, kNbOf<Topo>>& inertia,
+                          Mat<kNuOf<Topo>, kNuOf<Topo>>& M) {
+  constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using math::static_for;
   M.setZero();
   std::array<Mat3, NB> I_sub_N;  // inertia of each subtree about its own CGs, N components
@@ -149,14 +144,15 @@ void assemble_mass_matrix(
 }
 
 /// The dense form of assemble_mass_matrix, kept as the reference the tests compare against.
-template <int NU, int NB>
-void assemble_mass_matrix_dense(const std::array<BodyKinematics<NU>, NB>& kin,
-                                const std::array<BodyInertia, NB>& inertia, Mat<NU, NU>& M) {
+template <const auto& Topo>
+void assemble_mass_matrix_dense(const KinematicsOf<Topo>& kin,
+                                const std::array<BodyInertia, kNbOf<Topo>>& inertia,
+                                Mat<kNuOf<Topo>, kNuOf<Topo>>& M) {
   M.setZero();
-  for (int k = 0; k < NB; ++k) {
-    const Mat<3, NU> Omega = dense_Omega_B(kin[k]);
-    const Mat<3, NU> V = dense_V_N(kin[k]);
-    const Mat<3, NU> I_Omega = inertia[k].inertia_B * Omega;
+  for (int k = 0; k < kNbOf<Topo>; ++k) {
+    const Mat<3, kNuOf<Topo>> Omega = dense_Omega_B<Topo>(kin, k);
+    const Mat<3, kNuOf<Topo>> V = dense_V_N<Topo>(kin, k);
+    const Mat<3, kNuOf<Topo>> I_Omega = inertia[k].inertia_B * Omega;
     M.noalias() += Omega.transpose() * I_Omega;
     M.noalias() += inertia[k].mass_kg * (V.transpose() * V);
   }
@@ -166,12 +162,10 @@ void assemble_mass_matrix_dense(const std::array<BodyKinematics<NU>, NB>& kin,
 /// moments enter grouped by subtree like the mass matrix: sum_k Omega_k,j^T M_k = h_j . (sum of
 /// C_N_Bk M_k over the bodies outboard of speed j's joint).
 template <const auto& Topo>
-void assemble_rhs(const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
-                  const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
-                  const std::array<BodyLoad, std::remove_cvref_t<decltype(Topo)>::kNb>& loads,
-                  Vec<std::remove_cvref_t<decltype(Topo)>::kNu>& rhs) {
-  using Topology = std::remove_cvref_t<decltype(Topo)>;
-  constexpr int NU = Topology::kNu, NB = Topology::kNb;
+void assemble_rhs(const KinematicsOf<Topo>& kin,
+                  const std::array<BodyInertia, kNbOf<Topo>>& inertia,
+                  const std::array<BodyLoad, kNbOf<Topo>>& loads, Vec<kNuOf<Topo>>& rhs) {
+  constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using math::static_for;
   rhs.setZero();
   std::array<Vec3, NB> moment_sub_N;
@@ -222,9 +216,8 @@ Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
 /// shrinks from 12 to 9 (BM_SolveSchur vs BM_SolveCholesky in bench/bench_eom.cpp). Falls back to
 /// the full solve when S is not positive definite.
 template <const auto& Topo>
-Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_udot(
-    const KaneSystem<std::remove_cvref_t<decltype(Topo)>::kNu>& sys) {
-  constexpr int NU = std::remove_cvref_t<decltype(Topo)>::kNu;
+Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
+  constexpr int NU = kNuOf<Topo>;
   constexpr int NR = NU - 3;
   constexpr int t = Topo.plan.bodies[0].columns.translation;
   // The other speeds, in increasing order.
@@ -272,11 +265,10 @@ Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_udot(
 
 /// The Kane pipeline of Eq. 3 given the kinematics, mass properties and loads of every body.
 template <const auto& Topo>
-Vec<std::remove_cvref_t<decltype(Topo)>::kNu> solve_kane(
-    const detail::KinematicsOf<std::remove_cvref_t<decltype(Topo)>>& kin,
-    const std::array<BodyInertia, std::remove_cvref_t<decltype(Topo)>::kNb>& inertia,
-    const std::array<BodyLoad, std::remove_cvref_t<decltype(Topo)>::kNb>& loads,
-    KaneSystem<std::remove_cvref_t<decltype(Topo)>::kNu>& sys) {
+Vec<kNuOf<Topo>> solve_kane(const KinematicsOf<Topo>& kin,
+                            const std::array<BodyInertia, kNbOf<Topo>>& inertia,
+                            const std::array<BodyLoad, kNbOf<Topo>>& loads,
+                            KaneSystem<kNuOf<Topo>>& sys) {
   assemble_mass_matrix<Topo>(kin, inertia, sys.mass_matrix);
   assemble_rhs<Topo>(kin, inertia, loads, sys.rhs);
   return solve_udot<Topo>(sys);

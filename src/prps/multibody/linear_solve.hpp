@@ -4,10 +4,10 @@
 // The generalized mass matrix is symmetric positive definite (kinetic energy 1/2 u^T M u > 0 for
 // u != 0), so a Cholesky factorization is backward stable without pivoting, however small the
 // riser's pivots get (m2 = 1e-6 kg; MODEL.md section 2). Hand-written at fixed size because
-// Eigen's PartialPivLU runs its unblocked kernel through runtime-sized references: measured
-// 6360 vs ~1500 instructions per 12x12 solve (callgrind, g++ 12 -O3), see BM_Solve* in
-// bench/bench_eom.cpp. A matrix that is not positive definite falls back to Eigen's LU with
-// partial pivoting, so no input is refused.
+// Eigen's PartialPivLU and LLT run their kernels through runtime-sized blocks: on the 12 x 12
+// system PartialPivLU takes 431 ns against 206 ns for cholesky_solve below (BM_Solve* in
+// bench/bench_eom.cpp), and LLT took 489 ns in a one-off comparison. A matrix that is not
+// positive definite falls back to Eigen's LU with partial pivoting, so no input is refused.
 #include <cmath>
 
 #include <Eigen/LU>

@@ -88,10 +88,10 @@ std::vector<Column> history_columns() {
 
 namespace {
 
-// One history row from a state whose equations of motion were just evaluated into ws, with the
-// kinetic energy as the formulation computes it.
+// One history row from a state whose equations of motion were just evaluated into ws, with its
+// energy as the formulation computes it.
 void fill_row(const system::PrpsModel& model, double t, const YVec& y, const system::Workspace& ws,
-              double kinetic_J, std::vector<double>& row) {
+              const system::Energy& e, std::vector<double>& row) {
   std::size_t i = 0;
   row[i++] = t;
   for (int k = 0; k < kNy; ++k) row[i++] = y[k];
@@ -110,8 +110,7 @@ void fill_row(const system::PrpsModel& model, double t, const YVec& y, const sys
   row[i++] = pay.yaw_rad;
   row[i++] = par.pitch_rad;
   row[i++] = par.yaw_rad;
-  const system::Energy e = system::energy(model, y.tail<kNu>(), ws);
-  row[i++] = kinetic_J;
+  row[i++] = e.kinetic_J;
   row[i++] = e.gravity_J + e.strain_J;
   fill_model_columns(model, y, ws, row.data() + i);
 }
@@ -127,8 +126,8 @@ struct KaneEom {
     system::evaluate(m, t, y.head<kNq>(), y.tail<kNu>(), ws);
     return ws;
   }
-  double kinetic_J(const system::PrpsModel& m, const YVec& y) const {
-    return system::energy(m, y.tail<kNu>(), ws).kinetic_J;
+  system::Energy energy(const system::PrpsModel& m, const YVec& y) const {
+    return system::energy(m, y.tail<kNu>(), ws);
   }
   const system::Workspace& last() const { return ws; }
 };
@@ -142,8 +141,12 @@ struct NewtonEulerEom {
     newton_euler::evaluate(m, t, y.head<kNq>(), y.tail<kNu>(), ws);
     return ws.prep;
   }
-  double kinetic_J(const system::PrpsModel&, const YVec&) const {
-    return newton_euler::kinetic_energy_J(ws.prep);
+  // The potential parts from the shared workspace, the kinetic energy from the body velocities
+  // (this path assembles no Kane mass matrix).
+  system::Energy energy(const system::PrpsModel& m, const YVec& y) const {
+    system::Energy e = system::energy(m, y.tail<kNu>(), ws.prep);
+    e.kinetic_J = newton_euler::kinetic_energy_J(ws.prep);
+    return e;
   }
   const system::Workspace& last() const { return ws.prep; }
 };
@@ -172,7 +175,7 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
   auto observer = [&](double t, const YVec& y) {
     const system::Workspace& ws_output = outputs.output(model, t, y);
     if (run.record_history) {
-      fill_row(model, t, y, ws_output, outputs.kinetic_J(model, y), row);
+      fill_row(model, t, y, ws_output, outputs.energy(model, y), row);
       result.history.append(row.data());
     }
     accumulate_metrics(model, t, y, ws_output, result.metrics);
