@@ -36,4 +36,13 @@ inline void random_state(std::mt19937& rng, system::QVec& q, system::UVec& u) {
   u[system::kLRiser] = rate(rng);
 }
 
+/// Evaluates the equations of motion of `model` into `ws` at a fresh random_state.
+inline void evaluate_at_random_state(std::mt19937& rng, const system::PrpsModel& model,
+                                     system::Workspace& ws) {
+  system::QVec q;
+  system::UVec u;
+  random_state(rng, q, u);
+  system::evaluate(model, 0.0, q, u, ws);
+}
+
 }  // namespace prps::test

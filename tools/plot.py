@@ -39,17 +39,29 @@ def fig02(h, out):
     save(fig, out, "fig02_pitch_srb.png")
 
 
-def fig04_05(var, fix, out):
+def two_panel_comparison(runs, top, bottom, title, out, name, fontsize=None):
+    """Figs. 4, 6 and 8: one quantity above another, a line per labelled run.
+
+    runs: [(label, history)]; top, bottom: (column name or function of a history, y label).
+    """
     fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for h, lab in ((var, "variable geometry"), (fix, "fixed geometry")):
-        axs[0].plot(h["t_s"], h["pitch_par_deg"], label=lab)
-        axs[1].plot(h["t_s"], h["pitch_pay_deg"], label=lab)
-    axs[0].set(ylabel="parachute pitch [deg]", title="Fig. 4: effect of variable parachute geometry")
-    axs[1].set(xlabel="time [s]", ylabel="payload pitch [deg]")
+    for lab, h in runs:
+        for ax, (what, _) in zip(axs, (top, bottom)):
+            ax.plot(h["t_s"], what(h) if callable(what) else h[what], label=lab)
+    axs[0].set(ylabel=top[1], title=title)
+    axs[1].set(xlabel="time [s]", ylabel=bottom[1])
     for a in axs:
         a.grid(True)
-        a.legend()
-    save(fig, out, "fig04_geometry_pitch.png")
+        a.legend(fontsize=fontsize)
+    save(fig, out, name)
+
+
+def fig04_05(var, fix, out):
+    two_panel_comparison([("variable geometry", var), ("fixed geometry", fix)],
+                         ("pitch_par_deg", "parachute pitch [deg]"),
+                         ("pitch_pay_deg", "payload pitch [deg]"),
+                         "Fig. 4: effect of variable parachute geometry", out,
+                         "fig04_geometry_pitch.png")
     fig, ax = plt.subplots(figsize=(7, 4))
     for h, lab in ((var, "variable geometry"), (fix, "fixed geometry")):
         ax.plot(h["t_s"], h["L1_minus_Lcm_m"], label=lab)
@@ -61,16 +73,10 @@ def fig04_05(var, fix, out):
 
 
 def fig06_07(runs, out):
-    fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for lab, h in runs:
-        axs[0].plot(h["t_s"], [-v for v in h["vx0_m_per_s"]], label=lab)
-        axs[1].plot(h["t_s"], h["pitch_pay_deg"], label=lab)
-    axs[0].set(ylabel="payload descent speed [m/s]", title="Fig. 6: effect of riser elasticity")
-    axs[1].set(xlabel="time [s]", ylabel="payload pitch [deg]")
-    for a in axs:
-        a.grid(True)
-        a.legend(fontsize=8)
-    save(fig, out, "fig06_riser_payload.png")
+    two_panel_comparison(runs,
+                         (lambda h: [-v for v in h["vx0_m_per_s"]], "payload descent speed [m/s]"),
+                         ("pitch_pay_deg", "payload pitch [deg]"),
+                         "Fig. 6: effect of riser elasticity", out, "fig06_riser_payload.png", 8)
     fig, ax = plt.subplots(figsize=(7, 4))
     for lab, h in runs:
         ax.plot(h["t_s"], [x - 20.1 for x in h["riser_length_m"]], label=lab)
@@ -82,16 +88,9 @@ def fig06_07(runs, out):
 
 
 def fig08(runs, out):
-    fig, axs = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for lab, h in runs:
-        axs[0].plot(h["t_s"], h["pitch_par_deg"], label=lab)
-        axs[1].plot(h["t_s"], h["pitch_pay_deg"], label=lab)
-    axs[0].set(ylabel="parachute pitch [deg]", title="Fig. 8: riser mass and apparent mass")
-    axs[1].set(xlabel="time [s]", ylabel="payload pitch [deg]")
-    for a in axs:
-        a.grid(True)
-        a.legend(fontsize=8)
-    save(fig, out, "fig08_mass_effects.png")
+    two_panel_comparison(runs, ("pitch_par_deg", "parachute pitch [deg]"),
+                         ("pitch_pay_deg", "payload pitch [deg]"),
+                         "Fig. 8: riser mass and apparent mass", out, "fig08_mass_effects.png", 8)
 
 
 def fig09_12(h, out):

@@ -18,10 +18,7 @@ TEST(LinearSolve, CholeskyEqualsLuOnPrpsMassMatrices) {
   const system::PrpsModel model(params);
   system::Workspace ws;
   for (int trial = 0; trial < 50; ++trial) {
-    system::QVec q;
-    system::UVec u;
-    test::random_state(rng, q, u);
-    system::evaluate(model, 0.0, q, u, ws);
+    test::evaluate_at_random_state(rng, model, ws);
     Vec<12> x;
     ASSERT_TRUE((cholesky_solve<12>(ws.kane.mass_matrix, ws.kane.rhs, x)));
     const Vec<12> ref = lu_solve<12>(ws.kane.mass_matrix, ws.kane.rhs);

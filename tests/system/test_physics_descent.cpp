@@ -114,10 +114,15 @@ void expect_goldens(const std::string& case_name, const std::vector<Golden>& row
   EXPECT_TRUE(ok) << case_name << " regression:\n" << table;
 }
 
-TEST(PhysicsRegression, SrbValidationSummary) {
-  const io::Scenario sc = scenario("srb_validation");
+// A shipped scenario run as it stands.
+sim::RunResult run_scenario(const std::string& name) {
+  const io::Scenario sc = scenario(name);
   const PrpsModel model(sc.params);
-  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  return sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+}
+
+TEST(PhysicsRegression, SrbValidationSummary) {
+  const sim::RunResult r = run_scenario("srb_validation");
   ASSERT_EQ(r.status, sim::RunStatus::kGround) << r.message;
   const sim::RunMetrics& m = r.metrics;
   expect_goldens("srb_validation",
@@ -150,9 +155,7 @@ TEST(PhysicsRegression, PeaksDoNotDependOnTheOutputInterval) {
 }
 
 TEST(PhysicsRegression, EndToEndSummary) {
-  const io::Scenario sc = scenario("end_to_end");
-  const PrpsModel model(sc.params);
-  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  const sim::RunResult r = run_scenario("end_to_end");
   ASSERT_EQ(r.status, sim::RunStatus::kGround) << r.message;
   const sim::RunMetrics& m = r.metrics;
   ASSERT_FALSE(r.events.empty());
