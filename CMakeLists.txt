@@ -23,6 +23,24 @@ if(PRPS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Code for the instruction set of the machine that builds it (PRPS_ARCH=native: AVX2, FMA and
+# AVX-512 where the CPU has them). The equations of motion are small dense linear algebra that
+# the compiler vectorizes: on the project machine one evaluation takes ~0.85 us for x86-64
+# (SSE2) and ~0.6 us for native, 29 % fewer instructions (docs/performance.md). Results stay
+# bit for bit reproducible on the same build; a binary for other machines: -DPRPS_ARCH= (empty)
+# or a named level such as x86-64-v3.
+set(PRPS_ARCH "native" CACHE STRING "Target instruction set for -march (empty: compiler default)")
+if(PRPS_ARCH)
+  include(CheckCXXCompilerFlag)
+  string(MAKE_C_IDENTIFIER "PRPS_MARCH_${PRPS_ARCH}_SUPPORTED" PRPS_MARCH_CHECK)
+  check_cxx_compiler_flag("-march=${PRPS_ARCH}" ${PRPS_MARCH_CHECK})
+  if(${PRPS_MARCH_CHECK})
+    add_compile_options(-march=${PRPS_ARCH})
+  else()
+    message(WARNING "PRPS_ARCH: the compiler does not accept -march=${PRPS_ARCH}; building without it")
+  endif()
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})

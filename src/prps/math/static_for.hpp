@@ -12,7 +12,7 @@ namespace prps::math {
 template <int Begin, int End, class F>
 [[gnu::always_inline]] inline void static_for(F&& f) {
   if constexpr (Begin < End) {
-    [&]<int... I>(std::integer_sequence<int, I...>) [[gnu::always_inline]] {
+    [&]<int... I>(std::integer_sequence<int, I...>) __attribute__((always_inline)) {
       (f(std::integral_constant<int, Begin + I>{}), ...);
     }
     (std::make_integer_sequence<int, End - Begin>{});
