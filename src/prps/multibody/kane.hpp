@@ -259,7 +259,13 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
     constexpr int a = decltype(ac)::value;
     x[R[a]] = x_R[a];
   });
-  x.template segment<3>(t) = inv_m * (r_T - B.transpose() * x_R);
+  // x_T = (r_T - B x_R) / m, x_R[0] (the last unknown the back substitution finds) added last.
+  Vec3 r_left = r_T;
+  static_for<0, NR>([&](auto ac) {
+    constexpr int a = NR - 1 - decltype(ac)::value;
+    r_left -= B.row(a).transpose() * x_R[a];
+  });
+  x.template segment<3>(t) = inv_m * r_left;
   return x;
 }
 

@@ -55,12 +55,14 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
     });
   });
   if (!positive) return false;
-  // D z = y, L^T x = z.
+  // D z = y, L^T x = z. Each x[j] sums its terms from the last row up, so the newest unknown,
+  // x[j + 1], enters last: the serial chain of the back substitution is one multiply-add per
+  // unknown instead of N - 1 - j (the older terms are summed while x[j + 1] is computed).
   x = x.cwiseProduct(inv_d);
   static_for<0, N>([&](auto ic) {
     constexpr int j = N - 1 - decltype(ic)::value;
     static_for<j + 1, N>([&](auto rc) {
-      constexpr int r = decltype(rc)::value;
+      constexpr int r = N + j - decltype(rc)::value;
       x[j] -= W(r, j) * x[r];
     });
   });
