@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -277,6 +278,50 @@ TEST(PrpsDynamics, WallClockBudgetStopsTheRun) {
   EXPECT_STREQ(sim::to_string(r.status), "wall_time_budget");
   EXPECT_NE(r.message.find("wall-clock budget"), std::string::npos) << r.message;
   EXPECT_GE(r.history.rows(), 1u);
+}
+
+// The integrator's lean evaluation (Fill::kDynamics: no per-source table, lower triangle of M)
+// computes the same equations of motion bit for bit as the full one, with every load source on:
+// the end-to-end scenario (aerodynamics, wake, canopy model, inflation, deployment) at states
+// around its initial one, paying out (L < L0, Ldot > 0) and stretched.
+TEST(PrpsDynamics, DerivativesFillMatchesTheFullEvaluationBitForBit) {
+  const io::Scenario sc =
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/end_to_end.toml");
+  const PrpsModel model(sc.params);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  for (int trial = 0; trial < 20; ++trial) {
+    QVec q = sc.q0;
+    UVec u = sc.u0;
+    for (int i = 0; i < kX0; ++i) {
+      q[i] += jitter(rng);
+      u[i] += jitter(rng);
+    }
+    const double l0 = sc.params.riser.unstretched_length_m;
+    q[kLRiser] = trial % 2 == 0 ? 0.5 * l0 : 1.001 * l0;
+    u[kLRiser] = 5.0 + 10.0 * jitter(rng);
+    const double t = 1.5 + 0.5 * trial;  // from the first inflation (line stretch at 1.28 s) on
+    Workspace full, lean;
+    evaluate(model, t, q, u, full, Fill::kAll);
+    evaluate(model, t, q, u, lean, Fill::kDynamics);
+    for (int i = 0; i < kNu; ++i) {
+      EXPECT_EQ(full.udot[i], lean.udot[i]) << "trial " << trial << " udot " << i;
+      EXPECT_EQ(full.qdot[i], lean.qdot[i]) << "trial " << trial << " qdot " << i;
+      for (int j = 0; j <= i; ++j)
+        EXPECT_EQ(full.kane.mass_matrix(i, j), lean.kane.mass_matrix(i, j));
+    }
+    for (int k = 0; k < kNb; ++k) {
+      EXPECT_EQ(full.loads[k].force_N, lean.loads[k].force_N) << "trial " << trial;
+      EXPECT_EQ(full.loads[k].moment_B, lean.loads[k].moment_B) << "trial " << trial;
+    }
+    EXPECT_EQ(full.riser_tension_N, lean.riser_tension_N);
+    EXPECT_EQ(full.inputs.transfer_mass_rate_kg_per_s, lean.inputs.transfer_mass_rate_kg_per_s);
+    // The full evaluation really had the sources the lean one skips recording.
+    EXPECT_NE(full.load_by_source[kParachute][kAero].force_N.norm(), 0.0);
+    if (trial % 2 == 0) {
+      EXPECT_NE(full.load_by_source[kParachute][kThrust].force_N.norm(), 0.0);
+    }
+  }
 }
 
 }  // namespace

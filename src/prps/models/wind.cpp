@@ -44,6 +44,10 @@ WindProfile::WindProfile(std::vector<WindPoint> table, double launch_azimuth_rad
                                   std::to_string(table_[i - 1].altitude_m) + " m)");
     }
   }
+  if (table_.size() == 1) {
+    uniform_N_ =
+        rotate_to_N(table_[0].east_m_per_s, table_[0].north_m_per_s, cos_azimuth_, sin_azimuth_);
+  }
 }
 
 WindProfile WindProfile::constant(double east_m_per_s, double north_m_per_s,
@@ -77,6 +81,7 @@ WindPoint WindProfile::east_north(double altitude_m) const {
 }
 
 Vec3 WindProfile::velocity_N(double altitude_m) const {
+  if (uniform_N_) return *uniform_N_;
   const WindPoint w = east_north(altitude_m);
   return rotate_to_N(w.east_m_per_s, w.north_m_per_s, cos_azimuth_, sin_azimuth_);
 }

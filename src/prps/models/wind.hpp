@@ -4,6 +4,7 @@
 // N (MODEL.md section 1): X_N up, Z_N horizontal at azimuth ψ_L from north (measured from north
 // towards east), Y_N = Z_N × X_N. With ψ_L = 0, Z_N points north and Y_N east. The wind has no
 // vertical component.
+#include <optional>
 #include <vector>
 
 #include "prps/math/types.hpp"
@@ -50,6 +51,9 @@ class WindProfile {
   double launch_azimuth_rad_;
   double cos_azimuth_;
   double sin_azimuth_;
+  // A one-row table is a wind that is the same at every altitude (clamped): its N velocity,
+  // computed once instead of at every call (the calm default is such a table).
+  std::optional<Vec3> uniform_N_;
 };
 
 }  // namespace prps::models

@@ -33,6 +33,10 @@ struct BodyLoad {
   Vec3 moment_B = Vec3::Zero();
 };
 
+/// Which part of the symmetric generalized mass matrix an assembly writes: the lower triangle is
+/// all the solve reads (solve_udot); the full matrix is for reports and products with u.
+enum class Triangle { kLower, kFull };
+
 /// The assembled linear system of Eq. 3.
 template <int NU>
 struct KaneSystem {
@@ -80,14 +84,14 @@ void sum_over_subtrees(std::array<T, kNbOf<Topo>>& x) {
 /// 36 dot products for the PRPS's 8 rotation speeds instead of 57 per-body ones, and no body-frame
 /// Omega is needed. Translational part per body over the compact V columns, with the root's
 /// identity translation columns in closed form (m on the diagonal, m V in the cross terms). Lower
-/// triangle, then mirrored. Every column index is a compile-time constant, so the products are
-/// unrolled at fixed addresses of M. Same sums as the dense products (assemble_mass_matrix_dense)
-/// to round-off, in a fixed order (deterministic); measured against them in bench/bench_eom.cpp
-/// (BM_MassMatrix*).
+/// triangle, then mirrored unless `part` is kLower. Every column index is a compile-time constant,
+/// so the products are unrolled at fixed addresses of M. Same sums as the dense products
+/// (assemble_mass_matrix_dense) to round-off, in a fixed order (deterministic); measured against
+/// them in bench/bench_eom.cpp (BM_MassMatrix*).
 template <const auto& Topo>
 void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
                           const std::array<BodyInertia, kNbOf<Topo>>& inertia,
-                          Mat<kNuOf<Topo>, kNuOf<Topo>>& M) {
+                          Mat<kNuOf<Topo>, kNuOf<Topo>>& M, Triangle part = Triangle::kFull) {
   constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using math::static_for;
   M.setZero();
@@ -140,7 +144,7 @@ void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
       M(t, t) += m;
     });
   });
-  detail::mirror_lower(M);
+  if (part == Triangle::kFull) detail::mirror_lower(M);
 }
 
 /// The dense form of assemble_mass_matrix, kept as the reference the tests compare against.

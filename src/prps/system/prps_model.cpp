@@ -24,9 +24,12 @@ PrpsModel::PrpsModel(const PrpsParams& params)
     : params_(params),
       atmosphere_(params.environment.atmosphere, params.environment.tropical),
       wind_(make_wind(params.environment)) {
-  if (params_.environment.atmosphere != models::AtmosphereKind::kNone &&
-      !params_.environment.constant_density_kg_per_m3) {
-    density_table_.emplace(atmosphere_);
+  if (!params_.environment.constant_density_kg_per_m3) {
+    if (params_.environment.atmosphere == models::AtmosphereKind::kNone) {
+      vacuum_ = true;
+    } else {
+      density_table_.emplace(atmosphere_);
+    }
   }
   if (params_.parachute.canopy) canopy_.emplace(*params_.parachute.canopy);
   if (params_.parachute.inflation) inflation_.emplace(*params_.parachute.inflation);
@@ -49,6 +52,7 @@ models::AtmosphereSample PrpsModel::air(double altitude_m) const {
 
 models::DensitySample PrpsModel::density(double altitude_m) const {
   if (density_table_) return density_table_->at(altitude_m, atmosphere_);
+  if (vacuum_) return {};  // what air() answers in vacuum, without sampling an empty atmosphere
   const models::AtmosphereSample s = air(altitude_m);
   return {s.density_kg_per_m3, s.density_gradient_kg_per_m4};
 }
@@ -152,15 +156,20 @@ multibody::BodyLoad load_at_point(const Vec3& force_N, const Vec3& point_N,
   return load;
 }
 
-// Records a load of one source on body k and adds it to the body's total (ws.loads), as it is
-// computed: summing the table afterwards re-read every entry just stored (a store-to-load stall
-// each) and cost an eighth of a vacuum evaluation. The mass-rate report is not a load source of
-// the total: the core applies those terms through BodyInertia.
-void add_load(Workspace& ws, int k, LoadSource source, const multibody::BodyLoad& load) {
-  ws.load_by_source[k][source] = load;
-  ws.loads[k].force_N += load.force_N;
-  ws.loads[k].moment_B += load.moment_B;
-}
+// Where the loads of one evaluation go: the body totals (ws.loads) always, the per-source table
+// (ws.load_by_source) for Fill::kAll. Each load is recorded and added as it is computed: summing
+// the table afterwards re-read every entry just stored (a store-to-load stall each) and cost an
+// eighth of a vacuum evaluation. The mass-rate report is not a load source of the total: the
+// core applies those terms through BodyInertia.
+struct LoadSink {
+  Workspace& ws;
+  bool by_source;
+  void add(int k, LoadSource source, const multibody::BodyLoad& load) const {
+    if (by_source) ws.load_by_source[k][source] = load;
+    ws.loads[k].force_N += load.force_N;
+    ws.loads[k].moment_B += load.moment_B;
+  }
+};
 
 // Air at the payload and parachute CGs: density (MODEL.md section 3) and wind (MODEL.md section
 // 4). The riser carries no aerodynamic load (Section 3.1), so it needs no air.
@@ -175,7 +184,8 @@ void update_air(const PrpsModel& model, Workspace& ws) {
 }
 
 // Aerodynamic loads of both bodies (Eqs. 30-32, 39; MODEL.md section 4) as loads at the CGs.
-void aero_loads(const PrpsModel& model, Workspace& ws) {
+void aero_loads(const PrpsModel& model, const LoadSink& sink) {
+  Workspace& ws = sink.ws;
   const PrpsParams& p = model.params();
   ModelInputs& in = ws.inputs;
   in.aero_payload = models::AeroLoads{};
@@ -195,7 +205,7 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
     a.force_factor = p.aero.inflation_factor_on_payload ? in.f_inf : 1.0;
     in.aero_payload = models::aero_loads(*p.aero.payload, a);
     in.aero_force_payload_N = b1.C_N_B * in.aero_payload.force_B_N;
-    add_load(ws, kPayload, kAero, {in.aero_force_payload_N, in.aero_payload.moment_ref_B_Nm});
+    sink.add(kPayload, kAero, {in.aero_force_payload_N, in.aero_payload.moment_ref_B_Nm});
   }
 
   // Parachute: reference point J2 + L1 X_B3, velocity at the CG (option: at the reference
@@ -226,7 +236,7 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
     // M = M_ref + (r_ref - r_CG) x F about the CG (MODEL.md section 4).
     const Vec3 ref_from_cg_B = b3.C_N_B.transpose() * (r_ref_N - b3.cg.r_N);
     in.aero_force_parachute_N = b3.C_N_B * in.aero_parachute.force_B_N;
-    add_load(ws, kParachute, kAero,
+    sink.add(kParachute, kAero,
              {in.aero_force_parachute_N, in.aero_parachute.moment_ref_B_Nm +
                                              ref_from_cg_B.cross(in.aero_parachute.force_B_N)});
   }
@@ -235,7 +245,8 @@ void aero_loads(const PrpsModel& model, Workspace& ws) {
 // Deployment (MODEL.md section 4, Eqs. 28-29): while the slack riser pays out, its mass moves
 // from the payload at mdot = lambda Ldot; the generalized thrust F_GT = -mdot Ldot X_B2 retards
 // the parachute at J2 and F_ME = mdot (w1 x r_J1) acts on the payload at J1 (M_ME = r_J1 x F_ME).
-void deployment_loads(const PrpsParams& p, const QVec& q, const UVec& u, Workspace& ws) {
+void deployment_loads(const PrpsParams& p, const QVec& q, const UVec& u, const LoadSink& sink) {
+  Workspace& ws = sink.ws;
   ws.inputs.transfer_mass_rate_kg_per_s = 0.0;
   if (!p.deployment.enabled) return;
   const double l_dot = u[kLRiser];
@@ -243,11 +254,11 @@ void deployment_loads(const PrpsParams& p, const QVec& q, const UVec& u, Workspa
   const double mdot = p.deployment.mass_per_length_kg_per_m * l_dot;
   ws.inputs.transfer_mass_rate_kg_per_s = mdot;
   const Vec3 f_gt_N = -mdot * l_dot * ws.kin[kRiser].C_N_B.col(0);
-  add_load(ws, kParachute, kThrust,
+  sink.add(kParachute, kThrust,
            load_at_point(f_gt_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]));
   const auto& b1 = ws.kin[kPayload];
   const Vec3 f_me_B1 = mdot * b1.w_NB_B.cross(p.payload.r_J1_O1_B1_m);
-  add_load(ws, kPayload, kMassEjection,
+  sink.add(kPayload, kMassEjection,
            load_at_point(b1.C_N_B * f_me_B1, ws.kin[kRiser].origin.r_N, b1));
 }
 
@@ -264,9 +275,12 @@ void mass_rate_report(Workspace& ws) {
 
 // Every active load of Eqs. 23-32 from the current kinematics: the one place where the model
 // inputs (air, wind, inflation, mass rates) are filled and the force models called.
-void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspace& ws) {
+void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspace& ws, Fill fill) {
   const PrpsParams& p = model.params();
-  for (auto& body : ws.load_by_source) body.fill(multibody::BodyLoad{});
+  const LoadSink sink{ws, fill == Fill::kAll};
+  if (sink.by_source) {
+    for (auto& body : ws.load_by_source) body.fill(multibody::BodyLoad{});
+  }
   ws.loads.fill(multibody::BodyLoad{});
   update_air(model, ws);
   update_mass_rates(model, ws);
@@ -274,22 +288,22 @@ void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspa
   // Gravity (Eq. 26) on each body's own mass: the apparent mass is not weighed (MODEL.md 3).
   const double g = p.environment.gravity_m_per_s2;
   const double m3 = model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg;
-  add_load(ws, kPayload, kGravity, {Vec3(-p.payload.mass_kg * g, 0, 0), Vec3::Zero()});
-  add_load(ws, kRiser, kGravity, {Vec3(-p.riser.mass_kg * g, 0, 0), Vec3::Zero()});
-  add_load(ws, kParachute, kGravity, {Vec3(-m3 * g, 0, 0), Vec3::Zero()});
+  sink.add(kPayload, kGravity, {Vec3(-p.payload.mass_kg * g, 0, 0), Vec3::Zero()});
+  sink.add(kRiser, kGravity, {Vec3(-p.riser.mass_kg * g, 0, 0), Vec3::Zero()});
+  sink.add(kParachute, kGravity, {Vec3(-m3 * g, 0, 0), Vec3::Zero()});
 
   // Riser tension (Eq. 27) pulls J1 towards J2 and J2 towards J1 along X_B2.
   ws.riser_tension_N = models::riser_tension_N(p.riser, q[kLRiser], u[kLRiser]);
   const Vec3 x_B2_N = ws.kin[kRiser].C_N_B.col(0);
   const Vec3 f_on_payload_N = ws.riser_tension_N * x_B2_N;
-  add_load(ws, kPayload, kRiserForce,
+  sink.add(kPayload, kRiserForce,
            load_at_point(f_on_payload_N, ws.kin[kRiser].origin.r_N, ws.kin[kPayload]));
-  add_load(ws, kParachute, kRiserForce,
+  sink.add(kParachute, kRiserForce,
            load_at_point(-f_on_payload_N, ws.kin[kParachute].origin.r_N, ws.kin[kParachute]));
 
-  aero_loads(model, ws);
-  deployment_loads(p, q, u, ws);
-  mass_rate_report(ws);
+  aero_loads(model, sink);
+  deployment_loads(p, q, u, sink);
+  if (sink.by_source) mass_rate_report(ws);
 }
 
 // Kinematic differential equations qdot = N(q) u (MODEL.md section 1). The payload's Euler rates
@@ -314,7 +328,8 @@ void kinematic_equations(double t, const QVec& q, const UVec& u, Workspace& ws) 
 
 }  // namespace
 
-void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
+void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
+             Fill fill) {
   update_inflation(model, t, ws);
   update_geometry(model, ws);
   multibody::evaluate_chain<kPrpsTopology>(
@@ -325,13 +340,16 @@ void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wor
       });
   kinematic_equations(t, q, u, ws);
   update_mass_properties(model, q, u, ws);
-  compute_loads(model, q, u, ws);
+  compute_loads(model, q, u, ws, fill);
 }
 
-void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws) {
+void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
+              Fill fill) {
   const PrpsParams& p = model.params();
-  prepare(model, t, q, u, ws);
-  multibody::assemble_mass_matrix<kPrpsTopology>(ws.kin, ws.inertia, ws.kane.mass_matrix);
+  prepare(model, t, q, u, ws, fill);
+  multibody::assemble_mass_matrix<kPrpsTopology>(
+      ws.kin, ws.inertia, ws.kane.mass_matrix,
+      fill == Fill::kAll ? multibody::Triangle::kFull : multibody::Triangle::kLower);
   multibody::assemble_rhs<kPrpsTopology>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
   if (p.riser.law == models::RiserLaw::kRigid) {
     // Rigid riser: L is prescribed (Ldot = 0), so its equation becomes Lddot = 0; the removed
@@ -356,7 +374,7 @@ void derivatives(const PrpsModel& model, double t, const YVec& y, YVec& dydt, Wo
     dydt.setConstant(std::numeric_limits<double>::quiet_NaN());
     return;
   }
-  evaluate(model, t, y.head<kNq>(), y.tail<kNu>(), ws);
+  evaluate(model, t, y.head<kNq>(), y.tail<kNu>(), ws, Fill::kDynamics);
   dydt.head<kNq>() = ws.qdot;
   dydt.tail<kNu>() = ws.udot;
 }

@@ -168,6 +168,7 @@ class PrpsModel {
 
  private:
   PrpsParams params_;
+  bool vacuum_ = false;  // no atmosphere and no uniform density: every density is zero
   models::Atmosphere atmosphere_;
   std::optional<models::DensityTable> density_table_;
   models::WindProfile wind_;
@@ -175,17 +176,29 @@ class PrpsModel {
   std::optional<models::InflationSchedule> inflation_;
 };
 
+/// How much of the Workspace an evaluation fills.
+enum class Fill {
+  /// Everything: output rows, `prps eom`, energy and momentum, tests.
+  kAll,
+  /// What the integrator stages and the per-step peaks read (sim/run_metrics.hpp): the
+  /// per-source load table ws.load_by_source is left untouched and ws.kane.mass_matrix holds
+  /// its lower triangle only. The results (qdot, udot, loads, tension, inputs) are the same.
+  kDynamics,
+};
+
 /// Everything but the dynamics at (t, q, u): kinematic equations (ws.qdot), mass properties,
 /// chain kinematics and every active load. Shared with any other formulation of the dynamics
 /// (the Newton-Euler cross-check uses the kinematics, mass properties and loads from here).
-void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws);
+void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
+             Fill fill = Fill::kAll);
 
 /// Equations of motion at (t, q, u): fills ws.qdot (kinematic equations) and ws.udot (Eq. 3),
 /// with every intermediate kept in `ws` for output. Throws DynamicsError at the payload attitude
 /// singularity.
-void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws);
+void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
+              Fill fill = Fill::kAll);
 
-/// Integrator right-hand side over y = [q; u].
+/// Integrator right-hand side over y = [q; u]: evaluate with Fill::kDynamics.
 void derivatives(const PrpsModel& model, double t, const YVec& y, YVec& dydt, Workspace& ws);
 
 /// Mechanical energy parts at the state in `ws` (after evaluate): kinetic 1/2 u^T M u, gravity
