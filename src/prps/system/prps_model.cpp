@@ -38,6 +38,10 @@ PrpsModel::PrpsModel(const PrpsParams& params)
   if (params_.aero.wake) models::validate(*params_.aero.wake);
   // The parachute's aerodynamic reference is the canopy's L1 (MODEL.md section 4).
   if (canopy_) params_.aero.parachute_reference_distance_m = canopy_->params().canopy_cm_distance_m;
+  const double g = params_.environment.gravity_m_per_s2;
+  const double m3 = canopy_ ? canopy_->parachute_mass_kg() : params_.parachute.mass_kg;
+  weight_N_ = {Vec3(-params_.payload.mass_kg * g, 0, 0), Vec3(-params_.riser.mass_kg * g, 0, 0),
+               Vec3(-m3 * g, 0, 0)};
 }
 
 models::AtmosphereSample PrpsModel::air(double altitude_m) const {
@@ -286,11 +290,7 @@ void compute_loads(const PrpsModel& model, const QVec& q, const UVec& u, Workspa
   update_mass_rates(model, ws);
 
   // Gravity (Eq. 26) on each body's own mass: the apparent mass is not weighed (MODEL.md 3).
-  const double g = p.environment.gravity_m_per_s2;
-  const double m3 = model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg;
-  sink.add(kPayload, kGravity, {Vec3(-p.payload.mass_kg * g, 0, 0), Vec3::Zero()});
-  sink.add(kRiser, kGravity, {Vec3(-p.riser.mass_kg * g, 0, 0), Vec3::Zero()});
-  sink.add(kParachute, kGravity, {Vec3(-m3 * g, 0, 0), Vec3::Zero()});
+  for (int k = 0; k < kNb; ++k) sink.add(k, kGravity, {model.weight_N(k), Vec3::Zero()});
 
   // Riser tension (Eq. 27) pulls J1 towards J2 and J2 towards J1 along X_B2.
   ws.riser_tension_N = models::riser_tension_N(p.riser, q[kLRiser], u[kLRiser]);
@@ -383,11 +383,7 @@ Energy energy(const PrpsModel& model, const UVec& u, const Workspace& ws) {
   const PrpsParams& p = model.params();
   Energy e;
   e.kinetic_J = 0.5 * u.dot(ws.kane.mass_matrix * u);
-  const double g = p.environment.gravity_m_per_s2;
-  e.gravity_J = g * (p.payload.mass_kg * ws.kin[kPayload].cg.r_N.x() +
-                     p.riser.mass_kg * ws.kin[kRiser].cg.r_N.x() +
-                     (model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg) *
-                         ws.kin[kParachute].cg.r_N.x());
+  for (int k = 0; k < kNb; ++k) e.gravity_J -= model.weight_N(k).x() * ws.kin[k].cg.r_N.x();
   // Strain energy of the spring part of Eq. 27 (the damper dissipates; a slack riser stores none).
   const double stretch = (ws.kin[kParachute].origin.r_N - ws.kin[kRiser].origin.r_N).norm() -
                          p.riser.unstretched_length_m;

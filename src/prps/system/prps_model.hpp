@@ -163,12 +163,18 @@ class PrpsModel {
   /// for the standard atmospheres: what the equations of motion need, at a seventh of the cost.
   models::DensitySample density(double altitude_m) const;
 
+  /// Gravity on body k's own mass (Eq. 26; the apparent mass is not weighed, MODEL.md 3), N.
+  const Vec3& weight_N(int k) const { return weight_N_[k]; }
+
   /// Payload attitude singularity threshold: |cos psi_pay| below this stops the run.
   static constexpr double kEulerSingularityCos = 1e-6;
 
  private:
   PrpsParams params_;
   bool vacuum_ = false;  // no atmosphere and no uniform density: every density is zero
+  // Constant per model, so built once: a load assembled from scalars at every evaluation was
+  // read back as vectors right after (a store-forwarding stall per body).
+  std::array<Vec3, kNb> weight_N_{};
   models::Atmosphere atmosphere_;
   std::optional<models::DensityTable> density_table_;
   models::WindProfile wind_;
