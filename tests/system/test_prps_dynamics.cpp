@@ -280,7 +280,7 @@ TEST(PrpsDynamics, WallClockBudgetStopsTheRun) {
   EXPECT_GE(r.history.rows(), 1u);
 }
 
-// The integrator's lean evaluation (Fill::kDynamics: no per-source table, lower triangle of M)
+// The integrator's lean evaluation (Fill::kDynamics: no per-source table, upper triangle of M)
 // computes the same equations of motion bit for bit as the full one, with every load source on:
 // the end-to-end scenario (aerodynamics, wake, canopy model, inflation, deployment) at states
 // around its initial one, paying out (L < L0, Ldot > 0) and stretched.
@@ -307,8 +307,9 @@ TEST(PrpsDynamics, DerivativesFillMatchesTheFullEvaluationBitForBit) {
     for (int i = 0; i < kNu; ++i) {
       EXPECT_EQ(full.udot[i], lean.udot[i]) << "trial " << trial << " udot " << i;
       EXPECT_EQ(full.qdot[i], lean.qdot[i]) << "trial " << trial << " qdot " << i;
-      for (int j = 0; j <= i; ++j)
+      for (int j = i; j < kNu; ++j) {
         EXPECT_EQ(full.kane.mass_matrix(i, j), lean.kane.mass_matrix(i, j));
+      }
     }
     for (int k = 0; k < kNb; ++k) {
       EXPECT_EQ(full.loads[k].force_N, lean.loads[k].force_N) << "trial " << trial;

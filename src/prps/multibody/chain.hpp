@@ -98,6 +98,10 @@ struct SpeedColumns {
   int translation = -1;
 };
 
+/// A 3 x n_u partial matrix stored by rows (compact Omega and V).
+template <int NU>
+using PartialRows = Eigen::Matrix<double, 3, NU, Eigen::RowMajor>;
+
 /// Kinematics of one body at one state.
 template <int NU>
 struct BodyKinematics {
@@ -109,9 +113,10 @@ struct BodyKinematics {
   PointKinematics origin;         // the root's CG, or the inboard joint point
   PointKinematics cg;
   // Compact partial matrices; which speeds their columns stand for is the topology's
-  // plan.bodies[k].columns (SpeedColumns).
-  Mat<3, NU> Omega_c_N = Mat<3, NU>::Zero();  // compact Omega in N: the axes h_j
-  Mat<3, NU> V_c_N = Mat<3, NU>::Zero();      // compact V of the CG, N (translation implicit)
+  // plan.bodies[k].columns (SpeedColumns). Row-major: the assembly (kane.hpp) works on whole
+  // rows, one N component of every column, which vectorize.
+  PartialRows<NU> Omega_c_N = PartialRows<NU>::Zero();  // compact Omega in N: the axes h_j
+  PartialRows<NU> V_c_N = PartialRows<NU>::Zero();  // compact V of the CG, N (translation implicit)
 };
 
 /// What make_chain works out once per topology: per body, its speed columns and how each column

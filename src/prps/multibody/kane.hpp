@@ -33,9 +33,9 @@ struct BodyLoad {
   Vec3 moment_B = Vec3::Zero();
 };
 
-/// Which part of the symmetric generalized mass matrix an assembly writes: the lower triangle is
-/// all the solve reads (solve_udot); the full matrix is for reports and products with u.
-enum class Triangle { kLower, kFull };
+/// Which part of the symmetric generalized mass matrix an assembly writes: the upper triangle is
+/// all the solves read (solve_udot); the full matrix is for reports and products with u.
+enum class Triangle { kUpper, kFull };
 
 /// The assembled linear system of Eq. 3.
 template <int NU>
@@ -46,16 +46,78 @@ struct KaneSystem {
 
 namespace detail {
 
-/// Copies the strict lower triangle onto the upper one.
+/// Copies the strict upper triangle onto the lower one.
 template <int NU>
-void mirror_lower(Mat<NU, NU>& M) {
-  math::static_for<0, NU>([&](auto ic) {
-    constexpr int i = decltype(ic)::value;
-    math::static_for<i + 1, NU>([&](auto jc) {
-      constexpr int j = decltype(jc)::value;
+void mirror_upper(Mat<NU, NU>& M) {
+  math::static_for<0, NU>([&](auto jc) {
+    constexpr int j = decltype(jc)::value;
+    math::static_for<j + 1, NU>([&](auto ic) {
+      constexpr int i = decltype(ic)::value;
       M(i, j) = M(j, i);
     });
   });
+}
+
+/// A run of consecutive speed indices in a sorted compact column list: compact slots
+/// slot .. slot + length - 1 stand for speeds index .. index + length - 1.
+struct Run {
+  int slot = 0;
+  int index = 0;
+  int length = 0;
+};
+template <int NU>
+struct Runs {
+  std::array<Run, NU> run{};
+  int count = 0;
+};
+
+/// The maximal runs of a sorted list of `count` speed indices.
+template <int NU>
+constexpr Runs<NU> runs_of(const std::array<int, NU>& index, int count) {
+  Runs<NU> r;
+  for (int a = 0; a < count; ++a) {
+    Run* last = r.count > 0 ? &r.run[r.count - 1] : nullptr;
+    if (last != nullptr && last->index + last->length == index[a]) {
+      ++last->length;
+    } else {
+      r.run[r.count++] = {a, index[a], 1};
+    }
+  }
+  return r;
+}
+
+/// The runs of body K's Omega and V columns (SpeedColumns) in the topology `Topo`.
+template <const auto& Topo, int K>
+inline constexpr auto kOmegaRuns = runs_of<kNuOf<Topo>>(Topo.plan.bodies[K].columns.omega,
+                                                        Topo.plan.bodies[K].columns.omega_count);
+template <const auto& Topo, int K>
+inline constexpr auto kVRuns = runs_of<kNuOf<Topo>>(Topo.plan.bodies[K].columns.v,
+                                                    Topo.plan.bodies[K].columns.v_count);
+
+/// dst[index] += src[slot] for the entries of the runs `R` whose speed index is at most
+/// `MaxIndex`: the scatter of a compact column into M or the right side. Element by element:
+/// adding whole segments (vector loads of M entries another body had just stored with another
+/// width) stalled on store forwarding and was 20 % slower.
+template <const auto& R, int MaxIndex, class Dst, class Src>
+[[gnu::always_inline]] inline void add_runs(Dst&& dst, const Src& src) {
+  math::static_for<0, R.count>([&](auto rc) {
+    constexpr int index = R.run[decltype(rc)::value].index;
+    constexpr int slot = R.run[decltype(rc)::value].slot;
+    constexpr int length = std::min(R.run[decltype(rc)::value].length, MaxIndex - index + 1);
+    math::static_for<0, (length > 0 ? length : 0)>([&](auto ec) {
+      constexpr int e = decltype(ec)::value;
+      dst[index + e] += src[slot + e];
+    });
+  });
+}
+
+/// Compact columns times a 3-vector: out[a] = col(a) . x for the first N columns of a row-major
+/// 3 x n_u partial matrix, as three scaled rows (contiguous, so vectorized).
+template <int N, class Rows>
+[[gnu::always_inline]] inline Vec<N> columns_dot(const Rows& P, const Vec3& x) {
+  return P.row(0).template head<N>().transpose() * x[0] +
+         P.row(1).template head<N>().transpose() * x[1] +
+         P.row(2).template head<N>().transpose() * x[2];
 }
 
 }  // namespace detail
@@ -80,14 +142,16 @@ void sum_over_subtrees(std::array<T, kNbOf<Topo>>& x) {
 ///
 /// Rotational part, grouped by subtree: a rotation speed j has the same axis h_j (in N) in every
 /// body outboard of its joint, so sum_k Omega_k,i^T I_k Omega_k,j = h_i^T Ic h_j, Ic the sum of
-/// C_N_Bk I_k C_Bk_N over the bodies both speeds move (the subtree of the deeper joint). That is
-/// 36 dot products for the PRPS's 8 rotation speeds instead of 57 per-body ones, and no body-frame
-/// Omega is needed. Translational part per body over the compact V columns, with the root's
-/// identity translation columns in closed form (m on the diagonal, m V in the cross terms). Lower
-/// triangle, then mirrored unless `part` is kLower. Every column index is a compile-time constant,
-/// so the products are unrolled at fixed addresses of M. Same sums as the dense products
-/// (assemble_mass_matrix_dense) to round-off, in a fixed order (deterministic); measured against
-/// them in bench/bench_eom.cpp (BM_MassMatrix*).
+/// C_N_Bk I_k C_Bk_N over the bodies both speeds move (the subtree of the deeper joint): per speed
+/// j of a body's own joint, f = Ic h_j and the column M(i, j) = h_i . f for every speed i above or
+/// at it. Translational part per body: the Gram matrix m V^T V of its compact V columns, and the
+/// root's identity translation columns in closed form (m on the diagonal, m V in the cross
+/// terms). Both are computed a whole column at a time from the rows of the row-major compact
+/// matrices (columns_dot) and added to M in runs of consecutive speeds (add_runs): vector work,
+/// where one dot product per entry was scalar code (BM_MassMatrix* in bench/bench_eom.cpp).
+/// Upper triangle (column j, rows i <= j), then mirrored unless `part` is kUpper. Same sums as
+/// the dense products (assemble_mass_matrix_dense) to round-off, in a fixed order
+/// (deterministic).
 template <const auto& Topo>
 void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
                           const std::array<BodyInertia, kNbOf<Topo>>& inertia,
@@ -105,46 +169,51 @@ void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
   static_for<0, NB>([&](auto kc) {
     constexpr int k = decltype(kc)::value;
     constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
+    constexpr const auto& omega_runs = detail::kOmegaRuns<Topo, k>;
+    constexpr const auto& v_runs = detail::kVRuns<Topo, k>;
+    constexpr int n_omega = Topo.plan.bodies[k].columns.omega_count;
+    constexpr int n_v = Topo.plan.bodies[k].columns.v_count;
     const BodyKinematics<NU>& b = kin[k];
-    // Rotation: pairs (i, j) with j a speed of this body's joint and i any speed above or at it.
+    // Rotation: column j for each speed j of this body's own joint.
     static_for<0, c.omega_count>([&](auto jc) {
       constexpr int aj = decltype(jc)::value;
       constexpr int j = c.omega[aj];
       if constexpr (Topo.plan.speed_owner[j] == k) {
-        const Vec3 f = I_sub_N[k] * b.Omega_c_N.col(aj);
+        const Vec<n_omega> col =
+            detail::columns_dot<n_omega>(b.Omega_c_N, I_sub_N[k] * b.Omega_c_N.col(aj));
+        detail::add_runs<omega_runs, j>(M.col(j), col);
+        // A speed above the joint with a larger index than j lies below the diagonal of column
+        // j: its entry goes to row j (none in the PRPS, whose speeds are numbered root first).
         static_for<0, c.omega_count>([&](auto ic) {
           constexpr int ai = decltype(ic)::value;
           constexpr int i = c.omega[ai];
-          if constexpr (Topo.plan.speed_owner[i] != k || i <= j) {
-            M(i > j ? i : j, i > j ? j : i) += b.Omega_c_N.col(ai).dot(f);
-          }
+          if constexpr (i > j && Topo.plan.speed_owner[i] != k) M(j, i) += col[ai];
         });
       }
     });
-    // Translation of the CG.
+    // Translation of the CG: Gram columns (v[a] <= v[e] for a <= e, the list being sorted).
     const double m = inertia[k].mass_kg;
-    static_for<0, c.v_count>([&](auto ac) {
-      constexpr int a = decltype(ac)::value;
-      const Vec3 mV_a = m * b.V_c_N.col(a);
-      static_for<a, c.v_count>([&](auto ec) {
-        constexpr int e = decltype(ec)::value;
-        M(c.v[e], c.v[a]) += b.V_c_N.col(e).dot(mV_a);
-      });
-      static_for<0, 3>([&](auto ic) {
-        constexpr int t = c.translation + decltype(ic)::value;
-        if constexpr (t > c.v[a]) {
-          M(t, c.v[a]) += mV_a[decltype(ic)::value];
-        } else {
-          M(c.v[a], t) += mV_a[decltype(ic)::value];
-        }
-      });
+    static_for<0, c.v_count>([&](auto ec) {
+      constexpr int e = decltype(ec)::value;
+      const Vec<n_v> col = detail::columns_dot<n_v>(b.V_c_N, m * b.V_c_N.col(e));
+      detail::add_runs<v_runs, c.v[e]>(M.col(c.v[e]), col);
     });
+    // Root translation columns t: rows v[a] < t from the rows of m V, rows v[a] > t in row t.
     static_for<0, 3>([&](auto ic) {
-      constexpr int t = c.translation + decltype(ic)::value;
+      constexpr int i = decltype(ic)::value;
+      constexpr int t = c.translation + i;
+      if constexpr (n_v > 0) {
+        const Vec<n_v> mV_i = m * b.V_c_N.row(i).template head<n_v>().transpose();
+        detail::add_runs<v_runs, t - 1>(M.col(t), mV_i);
+        static_for<0, c.v_count>([&](auto ac) {
+          constexpr int a = decltype(ac)::value;
+          if constexpr (c.v[a] > t) M(t, c.v[a]) += mV_i[a];
+        });
+      }
       M(t, t) += m;
     });
   });
-  if (part == Triangle::kFull) detail::mirror_lower(M);
+  if (part == Triangle::kFull) detail::mirror_upper(M);
 }
 
 /// The dense form of assemble_mass_matrix, kept as the reference the tests compare against.
@@ -185,10 +254,10 @@ void assemble_rhs(const KinematicsOf<Topo>& kin,
     const Vec3 force = loads[k].force_N -
                        in.mass_rate_kg_per_s * (b.cg.v_N - in.mass_rate_reference_velocity_N) -
                        in.mass_kg * b.cg.a_r_N;
-    static_for<0, c.v_count>([&](auto ac) {
-      constexpr int a = decltype(ac)::value;
-      rhs[c.v[a]] += b.V_c_N.col(a).dot(force);
-    });
+    constexpr int n_v = Topo.plan.bodies[k].columns.v_count;
+    if constexpr (n_v > 0) {
+      detail::add_runs<detail::kVRuns<Topo, k>, NU>(rhs, detail::columns_dot<n_v>(b.V_c_N, force));
+    }
     rhs.template segment<3>(c.translation) += force;
   });
   detail::sum_over_subtrees<Topo>(moment_sub_N);
@@ -206,11 +275,12 @@ void assemble_rhs(const KinematicsOf<Topo>& kin,
 
 /// Generalized accelerations from the assembled system (linear_solve.hpp: fixed-size Cholesky of
 /// the symmetric positive definite mass matrix, LU with partial pivoting as the fallback). Only
-/// the lower triangle is read when M is positive definite: a prescribed speed must be imposed
-/// symmetrically (zero row and column, unit diagonal).
+/// the upper triangle is read (what assemble_mass_matrix writes with Triangle::kUpper): a
+/// prescribed speed must be imposed symmetrically (zero row and column, unit diagonal).
 template <int NU>
 Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
-  return solve_spd_or_lu<NU>(sys.mass_matrix, sys.rhs);
+  const Mat<NU, NU> M = sys.mass_matrix.template selfadjointView<Eigen::Upper>();
+  return solve_spd_or_lu<NU>(M, sys.rhs);
 }
 
 /// solve_udot for a system assembled for the topology `Topo`, using what the assembly guarantees:
@@ -236,12 +306,12 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
   using math::static_for;
   const Mat<NU, NU>& M = sys.mass_matrix;
   const double inv_m = 1.0 / M(t, t);
-  Mat<NR, 3> B;  // M(R, T), read from the lower triangle
+  Mat<NR, 3> B;  // M(R, T), read from the upper triangle
   static_for<0, NR>([&](auto ac) {
     constexpr int a = decltype(ac)::value;
     static_for<0, 3>([&](auto ic) {
       constexpr int i = decltype(ic)::value;
-      B(a, i) = R[a] > t + i ? M(R[a], t + i) : M(t + i, R[a]);
+      B(a, i) = R[a] < t + i ? M(R[a], t + i) : M(t + i, R[a]);
     });
   });
   Mat<NR, NR> S;
@@ -252,7 +322,7 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
     const Vec3 b_e = inv_m * B.row(e).transpose();
     static_for<e, NR>([&](auto ac) {
       constexpr int a = decltype(ac)::value;
-      S(a, e) = M(R[a], R[e]) - B.row(a).dot(b_e);
+      S(a, e) = M(R[e], R[a]) - B.row(a).dot(b_e);
     });
     y[e] = sys.rhs[R[e]] - r_T.dot(b_e);
   });

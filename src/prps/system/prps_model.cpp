@@ -42,6 +42,11 @@ PrpsModel::PrpsModel(const PrpsParams& params)
   const double m3 = canopy_ ? canopy_->parachute_mass_kg() : params_.parachute.mass_kg;
   weight_N_ = {Vec3(-params_.payload.mass_kg * g, 0, 0), Vec3(-params_.riser.mass_kg * g, 0, 0),
                Vec3(-m3 * g, 0, 0)};
+  // Point offsets not carried by the riser extension (Eqs. 15-17). With the canopy model, Lcm is
+  // set while the chain is evaluated (update_canopy).
+  const double lcm = canopy_ ? 0.0 : params_.parachute.cg_distance_m;
+  geometry_.cg_offset_B = {Vec3::Zero(), Vec3::Zero(), Vec3(lcm, 0, 0)};
+  geometry_.attachment_offset_B = {Vec3::Zero(), params_.payload.r_J1_O1_B1_m, Vec3::Zero()};
 }
 
 models::AtmosphereSample PrpsModel::air(double altitude_m) const {
@@ -140,15 +145,6 @@ void update_mass_rates(const PrpsModel& model, Workspace& ws) {
   parachute.mass_rate_kg_per_s = mdot;
   parachute.mass_rate_reference_velocity_N = in.wind_N[kParachute];
   in.cg_distance_rate_m_per_s = c.cm_distance.rate(fdot, rhodot);
-}
-
-// Point offsets that are not carried by the riser extension (Eqs. 15-17).
-void update_geometry(const PrpsModel& model, Workspace& ws) {
-  const PrpsParams& p = model.params();
-  // With the canopy model, Lcm is set while the chain is evaluated (update_canopy).
-  const double lcm = model.canopy() ? 0.0 : p.parachute.cg_distance_m;
-  ws.geometry.cg_offset_B = {Vec3::Zero(), Vec3::Zero(), Vec3(lcm, 0, 0)};
-  ws.geometry.attachment_offset_B = {Vec3::Zero(), p.payload.r_J1_O1_B1_m, Vec3::Zero()};
 }
 
 // A force applied at a point of a body: the same force at the CG plus its moment, body frame.
@@ -331,7 +327,7 @@ void kinematic_equations(double t, const QVec& q, const UVec& u, Workspace& ws) 
 void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
              Fill fill) {
   update_inflation(model, t, ws);
-  update_geometry(model, ws);
+  ws.geometry = model.geometry();
   multibody::evaluate_chain<kPrpsTopology>(
       ws.geometry, q, u, ws.kin,
       [&](int k, const multibody::BodyKinematics<kNu>& body, Vec3& cg_offset_B) {
@@ -349,7 +345,7 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
   prepare(model, t, q, u, ws, fill);
   multibody::assemble_mass_matrix<kPrpsTopology>(
       ws.kin, ws.inertia, ws.kane.mass_matrix,
-      fill == Fill::kAll ? multibody::Triangle::kFull : multibody::Triangle::kLower);
+      fill == Fill::kAll ? multibody::Triangle::kFull : multibody::Triangle::kUpper);
   multibody::assemble_rhs<kPrpsTopology>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
   if (p.riser.law == models::RiserLaw::kRigid) {
     // Rigid riser: L is prescribed (Ldot = 0), so its equation becomes Lddot = 0; the removed
@@ -361,7 +357,7 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
     constrained.mass_matrix(kLRiser, kLRiser) = 1.0;
     constrained.rhs[kLRiser] = 0.0;
     ws.udot = multibody::solve_udot<kPrpsTopology>(constrained);
-    ws.riser_tension_N = ws.kane.rhs[kLRiser] - ws.kane.mass_matrix.row(kLRiser).dot(ws.udot);
+    ws.riser_tension_N = ws.kane.rhs[kLRiser] - ws.kane.mass_matrix.col(kLRiser).dot(ws.udot);
   } else {
     ws.udot = multibody::solve_udot<kPrpsTopology>(ws.kane);
   }

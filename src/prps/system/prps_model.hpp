@@ -163,6 +163,10 @@ class PrpsModel {
   /// for the standard atmospheres: what the equations of motion need, at a seventh of the cost.
   models::DensitySample density(double altitude_m) const;
 
+  /// The chain's point offsets at the start of every evaluation (Eqs. 15-17): the riser's
+  /// attachment on the payload and Lcm (with the canopy model Lcm is set per evaluation).
+  const multibody::ChainGeometry<kNb>& geometry() const { return geometry_; }
+
   /// Gravity on body k's own mass (Eq. 26; the apparent mass is not weighed, MODEL.md 3), N.
   const Vec3& weight_N(int k) const { return weight_N_[k]; }
 
@@ -172,9 +176,10 @@ class PrpsModel {
  private:
   PrpsParams params_;
   bool vacuum_ = false;  // no atmosphere and no uniform density: every density is zero
-  // Constant per model, so built once: a load assembled from scalars at every evaluation was
-  // read back as vectors right after (a store-forwarding stall per body).
+  // Constant per model, so built once: a vector assembled from scalars at every evaluation was
+  // read back as packets right after (a store-forwarding stall each).
   std::array<Vec3, kNb> weight_N_{};
+  multibody::ChainGeometry<kNb> geometry_;
   models::Atmosphere atmosphere_;
   std::optional<models::DensityTable> density_table_;
   models::WindProfile wind_;
@@ -188,7 +193,7 @@ enum class Fill {
   kAll,
   /// What the integrator stages and the per-step peaks read (sim/run_metrics.hpp): the
   /// per-source load table ws.load_by_source is left untouched and ws.kane.mass_matrix holds
-  /// its lower triangle only. The results (qdot, udot, loads, tension, inputs) are the same.
+  /// its upper triangle only. The results (qdot, udot, loads, tension, inputs) are the same.
   kDynamics,
 };
 
