@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -321,6 +322,28 @@ TEST(PrpsDynamics, DerivativesFillMatchesTheFullEvaluationBitForBit) {
     EXPECT_NE(full.load_by_source[kParachute][kAero].force_N.norm(), 0.0);
     if (trial % 2 == 0) {
       EXPECT_NE(full.load_by_source[kParachute][kThrust].force_N.norm(), 0.0);
+    }
+  }
+}
+
+// A stage state with any non-finite entry answers NaN everywhere (the integrator's "diverged"),
+// whichever entry and kind it is; a finite one answers finite derivatives.
+TEST(PrpsDynamics, DerivativesOfANonFiniteStateAreNaN) {
+  const io::Scenario sc = vacuum_check();
+  const PrpsModel model(sc.params);
+  Workspace ws;
+  YVec y, dydt;
+  y << sc.q0, sc.u0;
+  derivatives(model, 0.0, y, dydt, ws);
+  EXPECT_TRUE(dydt.allFinite());
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()}) {
+    for (int i = 0; i < kNy; ++i) {
+      YVec z = y;
+      z[i] = bad;
+      derivatives(model, 0.0, z, dydt, ws);
+      EXPECT_TRUE(dydt.array().isNaN().all()) << "entry " << i << " = " << bad;
     }
   }
 }

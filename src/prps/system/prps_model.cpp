@@ -366,7 +366,9 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
 void derivatives(const PrpsModel& model, double t, const YVec& y, YVec& dydt, Workspace& ws) {
   // A stage state that has already blown up has no equations of motion (the models reject NaN
   // altitudes); answer NaN so the integrator stops with its non-finite diagnosis ("diverged").
-  if (!y.allFinite()) {
+  // x - x is 0 for every finite x and NaN for an infinity or NaN, so one vectorized sum checks
+  // all 24 entries (allFinite tested them one by one: 120 instructions per evaluation).
+  if (!((y - y).sum() == 0.0)) {
     dydt.setConstant(std::numeric_limits<double>::quiet_NaN());
     return;
   }
