@@ -47,5 +47,31 @@ TEST(LinearSolve, CholeskySolvesAKnownSystem) {
   EXPECT_LT((x - x_true).norm(), 1e-14);
 }
 
+TEST(LinearSolve, CholeskyReadsOnlyItsTriangle) {
+  // The same SPD system stored in the lower or in the upper triangle, the other one garbage:
+  // both solves give the same answer (to round-off: the compiler may contract the two
+  // instantiations into multiply-adds differently).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Mat<9, 9> A;
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 9; ++j) A(i, j) = u(rng);
+  const Mat<9, 9> spd = A * A.transpose() + 9.0 * Mat<9, 9>::Identity();
+  Vec<9> b;
+  for (int i = 0; i < 9; ++i) b[i] = u(rng);
+  Mat<9, 9> lower = spd, upper = spd;
+  for (int i = 0; i < 9; ++i) {
+    for (int j = i + 1; j < 9; ++j) {
+      lower(i, j) = 1e30;  // above the diagonal: never read by the lower solve
+      upper(j, i) = -1e30;
+    }
+  }
+  Vec<9> x_lower, x_upper;
+  ASSERT_TRUE((cholesky_solve<9, Triangle::kLower>(lower, b, x_lower)));
+  ASSERT_TRUE((cholesky_solve<9, Triangle::kUpper>(upper, b, x_upper)));
+  EXPECT_LT((x_lower - x_upper).norm(), 1e-14 * x_lower.norm());
+  EXPECT_LT((spd * x_upper - b).norm(), 1e-13);
+}
+
 }  // namespace
 }  // namespace prps::multibody

@@ -33,10 +33,6 @@ struct BodyLoad {
   Vec3 moment_B = Vec3::Zero();
 };
 
-/// Which part of the symmetric generalized mass matrix an assembly writes: the upper triangle is
-/// all the solves read (solve_udot); the full matrix is for reports and products with u.
-enum class Triangle { kUpper, kFull };
-
 /// The assembled linear system of Eq. 3.
 template <int NU>
 struct KaneSystem {
@@ -156,6 +152,7 @@ template <const auto& Topo>
 void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
                           const std::array<BodyInertia, kNbOf<Topo>>& inertia,
                           Mat<kNuOf<Topo>, kNuOf<Topo>>& M, Triangle part = Triangle::kFull) {
+  // kUpper is all the solves read (solve_udot); kFull is for reports and products with u.
   constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using math::static_for;
   M.setZero();
@@ -306,28 +303,39 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
   using math::static_for;
   const Mat<NU, NU>& M = sys.mass_matrix;
   const double inv_m = 1.0 / M(t, t);
-  Mat<NR, 3> B;  // M(R, T), read from the upper triangle
-  static_for<0, NR>([&](auto ac) {
-    constexpr int a = decltype(ac)::value;
-    static_for<0, 3>([&](auto ic) {
-      constexpr int i = decltype(ic)::value;
+  // B = M(R, T) from the upper triangle: rows R[a] < t + i in column t + i, the others in row
+  // t + i.
+  Mat<NR, 3> B;
+  static_for<0, 3>([&](auto ic) {
+    constexpr int i = decltype(ic)::value;
+    static_for<0, NR>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
       B(a, i) = R[a] < t + i ? M(R[a], t + i) : M(t + i, R[a]);
     });
   });
+  // S = M_RR - B B^T / m, upper triangle, a column at a time: S(0..a, a) = M(R[0..a], R[a]) -
+  // B(0..a, :) b_a with b_a = B(a, :)^T / m, a vector expression over B's contiguous columns
+  // (one dot product per entry was 430 instructions per evaluation for this block).
   Mat<NR, NR> S;
-  Vec<NR> y;
-  const Vec3 r_T = sys.rhs.template segment<3>(t);
-  static_for<0, NR>([&](auto ec) {
-    constexpr int e = decltype(ec)::value;
-    const Vec3 b_e = inv_m * B.row(e).transpose();
-    static_for<e, NR>([&](auto ac) {
-      constexpr int a = decltype(ac)::value;
-      S(a, e) = M(R[e], R[a]) - B.row(a).dot(b_e);
+  static_for<0, NR>([&](auto ac) {
+    constexpr int a = decltype(ac)::value;
+    const Vec3 b_a = inv_m * B.row(a).transpose();
+    Vec<a + 1> m_col;
+    static_for<0, a + 1>([&](auto ec) {
+      constexpr int e = decltype(ec)::value;
+      m_col[e] = M(R[e], R[a]);
     });
-    y[e] = sys.rhs[R[e]] - r_T.dot(b_e);
+    S.col(a).template head<a + 1>() = m_col - B.template topRows<a + 1>() * b_a;
   });
+  const Vec3 r_T = sys.rhs.template segment<3>(t);
+  Vec<NR> r_R;
+  static_for<0, NR>([&](auto ac) {
+    constexpr int a = decltype(ac)::value;
+    r_R[a] = sys.rhs[R[a]];
+  });
+  const Vec<NR> y = r_R - B * (inv_m * r_T);
   Vec<NR> x_R;
-  if (!cholesky_solve<NR>(S, y, x_R)) return solve_udot<NU>(sys);
+  if (!cholesky_solve<NR, Triangle::kUpper>(S, y, x_R)) return solve_udot<NU>(sys);
   Vec<NU> x;
   static_for<0, NR>([&](auto ac) {
     constexpr int a = decltype(ac)::value;

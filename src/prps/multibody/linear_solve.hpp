@@ -17,9 +17,29 @@
 
 namespace prps::multibody {
 
-/// Solves M x = b reading only the lower triangle of M, by the square-root-free Cholesky
-/// factorization M = L D L^T (L unit lower triangular, D diagonal). Returns false (x unspecified)
-/// when a pivot of D is not positive, i.e. M is not symmetric positive definite.
+/// Which triangle of a symmetric matrix a routine reads or writes.
+enum class Triangle { kLower, kUpper, kFull };
+
+namespace detail {
+
+/// Element (R, C), R >= C, of the lower triangle of a symmetric matrix stored in the triangle
+/// `Part`: at (R, C), or at (C, R) when the upper triangle holds the matrix.
+template <Triangle Part, int R, int C, class MatT>
+[[gnu::always_inline]] inline auto& lower_at(MatT& W) {
+  static_assert(R >= C, "an element of the lower triangle");
+  if constexpr (Part == Triangle::kUpper) {
+    return W(C, R);
+  } else {
+    return W(R, C);
+  }
+}
+
+}  // namespace detail
+
+/// Solves M x = b reading only the triangle `Part` of M (kLower or kUpper), by the
+/// square-root-free Cholesky factorization M = L D L^T (L unit lower triangular, D diagonal).
+/// Returns false (x unspecified) when a pivot of D is not positive, i.e. M is not symmetric
+/// positive definite.
 ///
 /// Right-looking (outer-product) form with the forward substitution carried along as an extra
 /// column: each pivot updates the trailing lower triangle and the right side by independent
@@ -28,30 +48,32 @@ namespace prps::multibody {
 /// the loop-based L L^T form with dot-product inner loops, ~2 100 for this one, and about 40 %
 /// less time (the old form was bound by the latency of its reductions); BM_SolveCholesky in
 /// bench/bench_eom.cpp.
-template <int N>
+template <int N, Triangle Part = Triangle::kLower>
 bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
+  static_assert(Part == Triangle::kLower || Part == Triangle::kUpper, "one triangle is read");
   using math::static_for;
-  Mat<N, N> W = M;  // lower triangle: the trailing matrix, then L (unit diagonal implied)
+  using detail::lower_at;
+  Mat<N, N> W = M;  // the trailing matrix, then L (unit diagonal implied), in the triangle Part
   Vec<N> inv_d;
   bool positive = true;
   x = b;
   static_for<0, N>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
-    const double d = W(j, j);
+    const double d = lower_at<Part, j, j>(W);
     positive = positive && d > 0.0;
     inv_d[j] = 1.0 / d;
     static_for<j + 1, N>([&](auto cc) {
       constexpr int c = decltype(cc)::value;
-      const double l_cj = W(c, j) * inv_d[j];
+      const double l_cj = lower_at<Part, c, j>(W) * inv_d[j];
       static_for<c, N>([&](auto rc) {
         constexpr int r = decltype(rc)::value;
-        W(r, c) -= l_cj * W(r, j);
+        lower_at<Part, r, c>(W) -= l_cj * lower_at<Part, r, j>(W);
       });
       x[c] -= l_cj * x[j];  // L y = b, one column at a time
     });
     static_for<j + 1, N>([&](auto rc) {
       constexpr int r = decltype(rc)::value;
-      W(r, j) *= inv_d[j];
+      lower_at<Part, r, j>(W) *= inv_d[j];
     });
   });
   if (!positive) return false;
@@ -63,7 +85,7 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
     constexpr int j = N - 1 - decltype(ic)::value;
     static_for<j + 1, N>([&](auto rc) {
       constexpr int r = N + j - decltype(rc)::value;
-      x[j] -= W(r, j) * x[r];
+      x[j] -= lower_at<Part, r, j>(W) * x[r];
     });
   });
   return true;
