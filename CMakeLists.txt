@@ -25,8 +25,8 @@ endif()
 
 # Code for the instruction set of the machine that builds it (PRPS_ARCH=native: AVX2, FMA and
 # AVX-512 where the CPU has them). The equations of motion are small dense linear algebra that
-# the compiler vectorizes: on the project machine one evaluation takes ~0.85 us for x86-64
-# (SSE2) and ~0.6 us for native, 29 % fewer instructions (docs/performance.md). Results stay
+# the compiler vectorizes: on the project machine, when it was introduced, one evaluation took
+# 0.83-0.89 us for x86-64 (SSE2) and 0.62-0.74 us for native (docs/performance.md). Results stay
 # bit for bit reproducible on the same build; a binary for other machines: -DPRPS_ARCH= (empty)
 # or a named level such as x86-64-v3.
 set(PRPS_ARCH "native" CACHE STRING "Target instruction set for -march (empty: compiler default)")

@@ -72,7 +72,8 @@ TEST(PrpsDynamics, FreeFallTrajectoryIsParabolic) {
 
 // Energy with the damper off over 100 s with the adaptive integrator. The riser of vacuum_check
 // weighs 1e-6 kg, so the work of its Idot*omega term (Eq. 3) is negligible. Measured drift at
-// rel_tol = abs_tol = 1e-10: max |E - E0| / E_kinetic,0 = 2.1e-10 over 100 s; the bound keeps 10x.
+// rel_tol = abs_tol = 1e-10: max |E - E0| / E_kinetic,0 = 8.6e-11 over 100 s (2.1e-10 in a build
+// without FMA); the bound keeps 10x the larger.
 TEST(PrpsDynamics, EnergyIsConservedWithoutDamping) {
   io::Scenario sc = vacuum_check();
   sc.params.riser.damping_N_s_per_m = 0.0;

@@ -284,7 +284,7 @@ Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
 /// the root's three translation speeds have the block m_total * I (every body's V holds the
 /// identity there), so they are eliminated in closed form first and the Cholesky factorization
 /// runs on the 9 x 9 Schur complement S = M_RR - B B^T / m (B = M_RT). The serial chain of pivots
-/// shrinks from 12 to 9 (BM_SolveSchur vs BM_SolveCholesky in bench/bench_eom.cpp). Falls back to
+/// shrinks from 12 to 9 (6 % of an evaluation's time, docs/performance.md). Falls back to
 /// the full solve when S is not positive definite.
 template <const auto& Topo>
 Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {

@@ -5,9 +5,9 @@
 // u != 0), so a Cholesky factorization is backward stable without pivoting, however small the
 // riser's pivots get (m2 = 1e-6 kg; MODEL.md section 2). Hand-written at fixed size because
 // Eigen's PartialPivLU and LLT run their kernels through runtime-sized blocks: on the 12 x 12
-// system PartialPivLU takes 431 ns against 206 ns for cholesky_solve below (BM_Solve* in
-// bench/bench_eom.cpp), and LLT took 489 ns in a one-off comparison. A matrix that is not
-// positive definite falls back to Eigen's LU with partial pivoting, so no input is refused.
+// system PartialPivLU takes 461 ns against 138 ns for cholesky_solve below (BM_Solve* in
+// bench/bench_eom.cpp, AVX2 build), and LLT took 489 ns in a one-off comparison. A matrix that is
+// not positive definite falls back to Eigen's LU with partial pivoting, so no input is refused.
 #include <cmath>
 
 #include <Eigen/LU>
@@ -51,8 +51,8 @@ template <Triangle Part, int R, int C, class MatT>
 template <int N, Triangle Part = Triangle::kLower>
 bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
   static_assert(Part == Triangle::kLower || Part == Triangle::kUpper, "one triangle is read");
-  using math::static_for;
   using detail::lower_at;
+  using math::static_for;
   Mat<N, N> W = M;  // the trailing matrix, then L (unit diagonal implied), in the triangle Part
   Vec<N> inv_d;
   bool positive = true;
