@@ -9,6 +9,7 @@
 // remainder accelerations; chain.hpp), the generalized mass matrix, the right-hand side, and the
 // LU solve. Bodies are independent terms of the sums, so a new topology changes nothing here.
 #include <array>
+#include <cassert>
 #include <type_traits>
 
 #include "prps/math/static_for.hpp"
@@ -93,7 +94,7 @@ inline constexpr auto kVRuns = runs_of<kNuOf<Topo>>(Topo.plan.bodies[K].columns.
 /// dst[index] += src[slot] for the entries of the runs `R` whose speed index is at most
 /// `MaxIndex`: the scatter of a compact column into M or the right side. Element by element:
 /// adding whole segments (vector loads of M entries another body had just stored with another
-/// width) stalled on store forwarding and was 20 % slower.
+/// width) stalled on store forwarding: 156 against 124 ns for BM_MassMatrixBlockAware.
 template <const auto& R, int MaxIndex, class Dst, class Src>
 [[gnu::always_inline]] inline void add_runs(Dst&& dst, const Src& src) {
   math::static_for<0, R.count>([&](auto rc) {
@@ -153,6 +154,7 @@ void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
                           const std::array<BodyInertia, kNbOf<Topo>>& inertia,
                           Mat<kNuOf<Topo>, kNuOf<Topo>>& M, Triangle part = Triangle::kFull) {
   // kUpper is all the solves read (solve_udot); kFull is for reports and products with u.
+  assert(part != Triangle::kLower && "the assembly writes the upper triangle");
   constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using math::static_for;
   M.setZero();
@@ -168,6 +170,8 @@ void assemble_mass_matrix(const KinematicsOf<Topo>& kin,
     constexpr const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
     constexpr const auto& omega_runs = detail::kOmegaRuns<Topo, k>;
     constexpr const auto& v_runs = detail::kVRuns<Topo, k>;
+    // The counts again as plain constants: GCC 12 rejects c.omega_count (a member of a local
+    // constexpr reference) as a template argument inside the nested lambdas.
     constexpr int n_omega = Topo.plan.bodies[k].columns.omega_count;
     constexpr int n_v = Topo.plan.bodies[k].columns.v_count;
     const BodyKinematics<NU>& b = kin[k];
@@ -315,7 +319,7 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
   });
   // S = M_RR - B B^T / m, upper triangle, a column at a time: S(0..a, a) = M(R[0..a], R[a]) -
   // B(0..a, :) b_a with b_a = B(a, :)^T / m, a vector expression over B's contiguous columns
-  // (one dot product per entry was 430 instructions per evaluation for this block).
+  // instead of one dot product per entry (about 65 instructions less per evaluation).
   Mat<NR, NR> S;
   static_for<0, NR>([&](auto ac) {
     constexpr int a = decltype(ac)::value;

@@ -24,12 +24,9 @@ PrpsModel::PrpsModel(const PrpsParams& params)
     : params_(params),
       atmosphere_(params.environment.atmosphere, params.environment.tropical),
       wind_(make_wind(params.environment)) {
-  if (!params_.environment.constant_density_kg_per_m3) {
-    if (params_.environment.atmosphere == models::AtmosphereKind::kNone) {
-      vacuum_ = true;
-    } else {
-      density_table_.emplace(atmosphere_);
-    }
+  if (params_.environment.atmosphere != models::AtmosphereKind::kNone &&
+      !params_.environment.constant_density_kg_per_m3) {
+    density_table_.emplace(atmosphere_);
   }
   if (params_.parachute.canopy) canopy_.emplace(*params_.parachute.canopy);
   if (params_.parachute.inflation) inflation_.emplace(*params_.parachute.inflation);
@@ -61,7 +58,9 @@ models::AtmosphereSample PrpsModel::air(double altitude_m) const {
 
 models::DensitySample PrpsModel::density(double altitude_m) const {
   if (density_table_) return density_table_->at(altitude_m, atmosphere_);
-  if (vacuum_) return {};  // what air() answers in vacuum, without sampling an empty atmosphere
+  // Without a table and without a uniform density there is no atmosphere: zero, what air()
+  // answers there, without sampling it.
+  if (!params_.environment.constant_density_kg_per_m3) return {};
   const models::AtmosphereSample s = air(altitude_m);
   return {s.density_kg_per_m3, s.density_gradient_kg_per_m4};
 }

@@ -175,7 +175,6 @@ class PrpsModel {
 
  private:
   PrpsParams params_;
-  bool vacuum_ = false;  // no atmosphere and no uniform density: every density is zero
   // Constant per model, so built once: a vector assembled from scalars at every evaluation was
   // read back as packets right after (a store-forwarding stall each).
   std::array<Vec3, kNb> weight_N_{};
@@ -212,7 +211,8 @@ void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Wo
 /// Integrator right-hand side over y = [q; u]: evaluate with Fill::kDynamics.
 void derivatives(const PrpsModel& model, double t, const YVec& y, YVec& dydt, Workspace& ws);
 
-/// Mechanical energy parts at the state in `ws` (after evaluate): kinetic 1/2 u^T M u, gravity
+/// Mechanical energy parts at the state in `ws` (after evaluate with Fill::kAll: the kinetic part
+/// needs the full mass matrix): kinetic 1/2 u^T M u, gravity
 /// potential sum m_i g x_i, riser strain energy.
 struct Energy {
   double kinetic_J = 0.0;
