@@ -68,9 +68,9 @@ void mass_matrix_bench(benchmark::State& state) {
   Mat<system::kNu, system::kNu> M;
   for (auto _ : state) {
     if constexpr (kBlockAware) {
-      multibody::assemble_mass_matrix<system::kPrpsTopology>(ws.kin, ws.inertia, M);
+      multibody::assemble_mass_matrix<system::PaperLayout::kTopology>(ws.kin, ws.inertia, M);
     } else {
-      multibody::assemble_mass_matrix_dense<system::kPrpsTopology>(ws.kin, ws.inertia, M);
+      multibody::assemble_mass_matrix_dense<system::PaperLayout::kTopology>(ws.kin, ws.inertia, M);
     }
     benchmark::DoNotOptimize(M.data());
   }

@@ -11,15 +11,15 @@ inline system::PrpsParams srb_params() {
   system::PrpsParams p;
   p.payload.mass_kg = 69321.0;
   p.payload.inertia_B1_kg_m2 = Vec3(2259151.0, 9667065.6, 9667065.6).asDiagonal();
-  p.payload.r_J1_O1_B1_m = Vec3(25.0, 0.0, 0.0);
-  p.riser.mass_kg = 14.594;
-  p.riser.unstretched_length_m = 20.1;
-  p.riser.stiffness_N_per_m = 1e7;
-  p.riser.damping_N_s_per_m = 1.3e5;
-  p.parachute.mass_kg = 2210.991;
-  p.parachute.apparent_mass_kg = 0.0;
-  p.parachute.inertia_B3_kg_m2 = Vec3(2.0e5, 2.5e6, 2.5e6).asDiagonal();
-  p.parachute.cg_distance_m = 60.0;
+  p.legs[0].r_J1_O1_B1_m = Vec3(25.0, 0.0, 0.0);
+  p.legs[0].riser.mass_kg = 14.594;
+  p.legs[0].riser.unstretched_length_m = 20.1;
+  p.legs[0].riser.stiffness_N_per_m = 1e7;
+  p.legs[0].riser.damping_N_s_per_m = 1.3e5;
+  p.legs[0].parachute.mass_kg = 2210.991;
+  p.legs[0].parachute.apparent_mass_kg = 0.0;
+  p.legs[0].parachute.inertia_B3_kg_m2 = Vec3(2.0e5, 2.5e6, 2.5e6).asDiagonal();
+  p.legs[0].parachute.cg_distance_m = 60.0;
   return p;
 }
 

@@ -26,6 +26,7 @@
 #include "prps/mc/runner.hpp"
 #include "prps/sim/simulation.hpp"
 #include "prps/system/prps_model.hpp"
+#include "prps/system/state_names.hpp"
 
 namespace py = pybind11;
 
@@ -112,40 +113,43 @@ std::size_t column_index(const Result& r, const std::string& name) {
   throw py::key_error(fmt::format("no column '{}'{}; see Result.columns", name, hint));
 }
 
-template <int N>
-Vec<N> state_vector(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                    const char* what) {
-  if (a.ndim() != 1 || a.size() != N) {
+sim::StateVector state_vector(
+    const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+    const std::vector<std::string>& names, const char* what) {
+  const auto n = static_cast<py::ssize_t>(names.size());
+  if (a.ndim() != 1 || a.size() != n) {
     throw py::value_error(fmt::format(
-        "{}: expected {} values in the order of prps.{}_NAMES (docs/notation.md), got shape ({})",
-        what, N, what, fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
+        "{}: expected {} values in the order of Scenario.{}_names (docs/notation.md), got shape "
+        "({})",
+        what, n, what, fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
   }
-  Vec<N> v;
-  for (int i = 0; i < N; ++i) v[i] = a.at(i);
+  sim::StateVector v(n);
+  for (py::ssize_t i = 0; i < n; ++i) v[i] = a.at(i);
   return v;
 }
 
-template <std::size_t N>
-py::array_t<double> named_array(const nlohmann::json& obj,
-                                const std::array<std::string_view, N>& names) {
-  py::array_t<double> a(static_cast<py::ssize_t>(N));
-  for (std::size_t i = 0; i < N; ++i) a.mutable_at(i) = obj.at(std::string(names[i])).get<double>();
+py::array_t<double> named_array(const nlohmann::json& obj, const std::vector<std::string>& names) {
+  py::array_t<double> a(static_cast<py::ssize_t>(names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    a.mutable_at(static_cast<py::ssize_t>(i)) = obj.at(names[i]).get<double>();
+  }
   return a;
 }
 
 py::dict eom(const EditableScenario& scenario,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& q,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& u, double t) {
-  const system::QVec qv = state_vector<system::kNq>(q, "Q");
-  const system::UVec uv = state_vector<system::kNu>(u, "U");
   const system::PrpsModel model(scenario.spec().params);
+  const system::StateNames names = system::state_names(model);
+  const sim::StateVector qv = state_vector(q, names.q, "q");
+  const sim::StateVector uv = state_vector(u, names.u, "u");
   const nlohmann::json report = io::eom_report(model, t, qv, uv);
   py::dict out = to_python(report, true).cast<py::dict>();
   // The state vectors in q and u order rather than keyed by name.
-  out["q"] = named_array(report.at("q"), system::kQNames);
-  out["u"] = named_array(report.at("u"), system::kUNames);
-  out["qdot"] = named_array(report.at("qdot"), system::kQNames);
-  out["udot"] = named_array(report.at("udot"), system::kUNames);
+  out["q"] = named_array(report.at("q"), names.q);
+  out["u"] = named_array(report.at("u"), names.u);
+  out["qdot"] = named_array(report.at("qdot"), names.q);
+  out["udot"] = named_array(report.at("udot"), names.u);
   return out;
 }
 
@@ -245,6 +249,26 @@ with the CLI's message and leaves the scenario unchanged. Values are in the file
           "name", [](const EditableScenario& sc) { return sc.spec().name; }, "[scenario] name")
       .def_property_readonly("source", &EditableScenario::source,
                              "The file (or name) the scenario came from")
+      .def_property_readonly(
+          "canopies",
+          [](const EditableScenario& sc) {
+            std::vector<std::string> names;
+            for (const auto& leg : sc.spec().params.legs) names.push_back(leg.name);
+            return names;
+          },
+          "Names of the canopies, in state order (one canopy: ['parachute'])")
+      .def_property_readonly(
+          "q_names",
+          [](const EditableScenario& sc) {
+            return system::state_names(system::PrpsModel(sc.spec().params)).q;
+          },
+          "Names of the generalized coordinates, the order of q in eom() and Result.q_final")
+      .def_property_readonly(
+          "u_names",
+          [](const EditableScenario& sc) {
+            return system::state_names(system::PrpsModel(sc.spec().params)).u;
+          },
+          "Names of the generalized speeds, the order of u in eom() and Result.u_final")
       .def(
           "__getitem__",
           [](const EditableScenario& sc, const std::string& path) {
@@ -338,12 +362,16 @@ q_final and u_final are in SI (rad, rad/s, m, m/s) like summary["final"].)doc")
       .def_property_readonly("t_final_s", [](const Result& r) { return r.run.t_final_s; })
       .def_property_readonly(
           "q_final",
-          [](const Result& r) { return py::array_t<double>(system::kNq, r.run.q_final.data()); },
-          "Final coordinates, SI, in the order of prps.Q_NAMES")
+          [](const Result& r) {
+            return py::array_t<double>(r.run.q_final.size(), r.run.q_final.data());
+          },
+          "Final coordinates, SI, in the order of Scenario.q_names (prps.Q_NAMES for one canopy)")
       .def_property_readonly(
           "u_final",
-          [](const Result& r) { return py::array_t<double>(system::kNu, r.run.u_final.data()); },
-          "Final speeds, SI, in the order of prps.U_NAMES")
+          [](const Result& r) {
+            return py::array_t<double>(r.run.u_final.size(), r.run.u_final.data());
+          },
+          "Final speeds, SI, in the order of Scenario.u_names (prps.U_NAMES for one canopy)")
       .def_property_readonly(
           "summary",
           [](const Result& r) { return to_python(io::run_summary(r.scenario, r.run, true)); },

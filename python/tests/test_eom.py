@@ -18,6 +18,10 @@ def assert_same(python, cli, where="eom"):
         assert isinstance(python, dict) and python.keys() == cli.keys(), where
         for k in cli:
             assert_same(python[k], cli[k], f"{where}.{k}")
+    elif isinstance(cli, list) and cli and isinstance(cli[0], dict):
+        assert isinstance(python, list) and len(python) == len(cli), where
+        for i, (p, c) in enumerate(zip(python, cli)):
+            assert_same(p, c, f"{where}[{i}]")
     elif isinstance(cli, list):
         assert isinstance(python, np.ndarray), where
         assert np.array_equal(python, np.array(cli, dtype=float)), where
@@ -51,9 +55,9 @@ def test_eom_matches_cli(name, tmp_path):
 
 def test_eom_state_size_is_checked():
     sc = prps.Scenario.load("scenarios/vacuum_check.toml")
-    with pytest.raises(ValueError, match=r"Q: expected 12 values .* got shape \(11\)"):
+    with pytest.raises(ValueError, match=r"q: expected 12 values .* got shape \(11\)"):
         prps.eom(sc, Q[:11], U)
-    with pytest.raises(ValueError, match="U: expected 12 values"):
+    with pytest.raises(ValueError, match="u: expected 12 values"):
         prps.eom(sc, Q, U.reshape(3, 4))
     # Any sequence of 12 numbers will do.
     assert np.array_equal(prps.eom(sc, Q.tolist(), tuple(U))["udot"], prps.eom(sc, Q, U)["udot"])

@@ -126,7 +126,7 @@ TEST(Scenario, VacuumCheckLoadsWithTheDocumentedValues) {
   const Scenario sc = load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/vacuum_check.toml");
   EXPECT_EQ(sc.name, "vacuum_check");
   EXPECT_DOUBLE_EQ(sc.params.payload.mass_kg, 69321.0);
-  EXPECT_DOUBLE_EQ(sc.params.riser.unstretched_length_m, 20.1);
+  EXPECT_DOUBLE_EQ(sc.params.legs[0].riser.unstretched_length_m, 20.1);
   EXPECT_DOUBLE_EQ(sc.q0[system::kThetaPay], 20.0 * kDegToRad);
   EXPECT_DOUBLE_EQ(sc.u0[system::kX0], -60.0);
   EXPECT_EQ(sc.integrator.method, sim::Method::kDormandPrince45);

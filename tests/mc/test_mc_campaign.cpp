@@ -101,7 +101,7 @@ TEST(McCampaign, SamplesApplyWithTheirModes) {
       "max = 2000\n");
   const RunSample s = sample_run(c, 3);
   const io::Scenario sc = scenario_for_run(c, s);
-  EXPECT_DOUBLE_EQ(sc.params.riser.stiffness_N_per_m, s.values[0]);
+  EXPECT_DOUBLE_EQ(sc.params.legs[0].riser.stiffness_N_per_m, s.values[0]);
   EXPECT_NEAR(s.values[0] / 1e6, 1.0, 0.5);
   EXPECT_DOUBLE_EQ(sc.q0[system::kX0], s.values[1]);
   EXPECT_NEAR(s.values[1], 1800.0, 5.0);

@@ -19,7 +19,7 @@ TEST(KaneAssembly, BlockAwareMassMatrixEqualsDenseProducts) {
   for (int trial = 0; trial < 20; ++trial) {
     test::evaluate_at_random_state(rng, model, ws);
     Mat<12, 12> dense;
-    assemble_mass_matrix_dense<system::kPrpsTopology>(ws.kin, ws.inertia, dense);
+    assemble_mass_matrix_dense<system::PaperLayout::kTopology>(ws.kin, ws.inertia, dense);
     EXPECT_LT((ws.kane.mass_matrix - dense).cwiseAbs().maxCoeff(),
               1e-12 * dense.cwiseAbs().maxCoeff());
   }
@@ -28,7 +28,7 @@ TEST(KaneAssembly, BlockAwareMassMatrixEqualsDenseProducts) {
 TEST(KaneAssembly, SpeedColumnsOfThePrpsChain) {
   // Omega: the payload rates, then the riser's and the parachute's joint rates; V: every rotation
   // above the body plus the riser extension (the translation columns are implicit).
-  const auto& topo = system::kPrpsTopology;
+  const auto& topo = system::PaperLayout::kTopology;
   const int omega_counts[3] = {3, 5, 8}, v_counts[3] = {0, 6, 9};
   for (int k = 0; k < 3; ++k) {
     const SpeedColumns<12>& c = topo.plan.bodies[k].columns;
@@ -58,7 +58,7 @@ TEST(KaneAssembly, CompactColumnsAgreeWithTheRecursiveEquations) {
     V_cg[0].middleCols<3>(system::kX0).setIdentity();
     V_origin[0] = V_cg[0];
     for (int k = 1; k < 3; ++k) {
-      const auto& joint = model.topology().bodies[k].joint;
+      const auto& joint = system::PaperLayout::kTopology.bodies[k].joint;
       const Mat3 C_k_p = kin[k].joint.C_P_C.transpose();
       Omega[k] = C_k_p * Omega[k - 1];
       Omega[k].middleCols(joint.rate_index, joint.rotation.count) +=
@@ -79,10 +79,11 @@ TEST(KaneAssembly, CompactColumnsAgreeWithTheRecursiveEquations) {
     }
     for (int k = 0; k < 3; ++k) {
       const double scale = 1.0 + V_cg[k].cwiseAbs().maxCoeff();
-      EXPECT_LT((dense_Omega_B<system::kPrpsTopology>(kin, k) - Omega[k]).cwiseAbs().maxCoeff(),
-                1e-13)
+      EXPECT_LT(
+          (dense_Omega_B<system::PaperLayout::kTopology>(kin, k) - Omega[k]).cwiseAbs().maxCoeff(),
+          1e-13)
           << "body " << k;
-      EXPECT_LT((dense_V_N<system::kPrpsTopology>(kin, k) - V_cg[k]).cwiseAbs().maxCoeff(),
+      EXPECT_LT((dense_V_N<system::PaperLayout::kTopology>(kin, k) - V_cg[k]).cwiseAbs().maxCoeff(),
                 1e-12 * scale)
           << "body " << k;
     }
@@ -95,7 +96,7 @@ TEST(KaneAssembly, SchurSolveEqualsLuOnPrpsSystems) {
   std::mt19937 rng(11);
   for (double riser_mass : {1e-6, 25.0}) {
     auto params = test::srb_params();
-    params.riser.mass_kg = riser_mass;
+    params.legs[0].riser.mass_kg = riser_mass;
     const system::PrpsModel model(params);
     system::Workspace ws;
     for (int trial = 0; trial < 20; ++trial) {
@@ -104,7 +105,7 @@ TEST(KaneAssembly, SchurSolveEqualsLuOnPrpsSystems) {
       const Mat3 translation_block = M.block<3, 3>(system::kX0, system::kX0);
       EXPECT_TRUE(translation_block == Mat3::Identity() * M(system::kX0, system::kX0));
       const Vec<12> lu = lu_solve<12>(M, ws.kane.rhs);
-      const Vec<12> schur = solve_udot<system::kPrpsTopology>(ws.kane);
+      const Vec<12> schur = solve_udot<system::PaperLayout::kTopology>(ws.kane);
       EXPECT_LT((schur - lu).norm(), 1e-9 * (1.0 + lu.norm())) << "riser mass " << riser_mass;
       EXPECT_LT((M * schur - ws.kane.rhs).norm(), 1e-10 * (1.0 + ws.kane.rhs.norm()));
     }
@@ -120,12 +121,12 @@ TEST(KaneAssembly, SchurSolveFallsBackWhenTheComplementIsNotPositiveDefinite) {
   sys.mass_matrix(0, 0) = -2.0;
   sys.mass_matrix(1, 0) = sys.mass_matrix(0, 1) = 0.5;
   sys.rhs = Vec<12>::LinSpaced(12, 1.0, 12.0);
-  const Vec<12> x = solve_udot<system::kPrpsTopology>(sys);
+  const Vec<12> x = solve_udot<system::PaperLayout::kTopology>(sys);
   EXPECT_LT((sys.mass_matrix * x - sys.rhs).norm(), 1e-12);
 }
 
 TEST(KaneAssembly, MakeChainRejectsInvalidTopologies) {
-  const auto bodies = system::prps_bodies();
+  const auto bodies = system::PaperLayout::bodies();
   auto child_first = bodies;
   child_first[2].joint.parent = 2;
   EXPECT_THROW(static_cast<void>(make_chain<12, 3>(child_first)), std::invalid_argument);

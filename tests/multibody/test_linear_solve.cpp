@@ -14,7 +14,7 @@ namespace {
 TEST(LinearSolve, CholeskyEqualsLuOnPrpsMassMatrices) {
   std::mt19937 rng(11);
   auto params = test::srb_params();
-  params.riser.mass_kg = 1e-6;  // the tiny-pivot case of MODEL.md section 2
+  params.legs[0].riser.mass_kg = 1e-6;  // the tiny-pivot case of MODEL.md section 2
   const system::PrpsModel model(params);
   system::Workspace ws;
   for (int trial = 0; trial < 50; ++trial) {

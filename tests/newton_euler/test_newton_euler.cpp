@@ -62,7 +62,7 @@ TEST(NewtonEuler, MatchesKaneAtRandomStates) {
   // The test riser (14.594 kg) and the SRB's near-massless one (1e-6 kg, tiny pivots).
   system::PrpsParams p = test::srb_params();
   const double heavy = max_relative_difference(p, 4u, 500);
-  p.riser.mass_kg = 1e-6;
+  p.legs[0].riser.mass_kg = 1e-6;
   const double light = max_relative_difference(p, 5u, 500);
   RecordProperty("max_rel_udot_diff_heavy_riser", fmt::format("{:.3e}", heavy));
   RecordProperty("max_rel_udot_diff_light_riser", fmt::format("{:.3e}", light));
@@ -75,7 +75,7 @@ TEST(NewtonEuler, MatchesKaneWithVariableMassTerms) {
   // (and a lengthening riser's Idot_2 from Eq. 36): both formulations read them from the prepared
   // workspace, so inject them there and solve both on the same inputs.
   system::PrpsParams p = test::srb_params();
-  p.parachute.apparent_mass_kg = 3455.15;
+  p.legs[0].parachute.apparent_mass_kg = 3455.15;
   const system::PrpsModel model(p);
   Workspace ne;
   multibody::KaneSystem<kNu> kane;
@@ -90,7 +90,7 @@ TEST(NewtonEuler, MatchesKaneWithVariableMassTerms) {
     chute.mass_rate_kg_per_s = 800.0;
     chute.mass_rate_reference_velocity_N = Vec3(1.0, 4.0, -2.0);
     ne.prep.inertia[kPayload].inertia_rate_B = Vec3(10.0, -20.0, 30.0).asDiagonal();
-    const UVec udot_kane = multibody::solve_kane<system::kPrpsTopology>(
+    const UVec udot_kane = multibody::solve_kane<system::PaperLayout::kTopology>(
         ne.prep.kin, ne.prep.inertia, ne.prep.loads, kane);
     solve_prepared(model, q, u, ne);
     EXPECT_LT(relative_difference(ne.udot, udot_kane), 1e-10);
@@ -105,7 +105,7 @@ TEST(NewtonEuler, MatchesKaneWithVariableMassTerms) {
 TEST(NewtonEuler, MatchesKaneWithRigidAndTwoWayRisers) {
   system::PrpsParams p = test::srb_params();
   for (const auto law : {models::RiserLaw::kRigid, models::RiserLaw::kLinearTwoWay}) {
-    p.riser.law = law;
+    p.legs[0].riser.law = law;
     const system::PrpsModel model(p);
     system::Workspace kane;
     Workspace ne;
@@ -120,8 +120,8 @@ TEST(NewtonEuler, MatchesKaneWithRigidAndTwoWayRisers) {
       EXPECT_LT(relative_difference(ne.udot, kane.udot), 1e-10) << models::to_string(law);
       if (law == models::RiserLaw::kRigid) {
         EXPECT_EQ(ne.udot[kLRiser], 0.0);
-        EXPECT_NEAR(ne.prep.riser_tension_N, kane.riser_tension_N,
-                    1e-9 * std::abs(kane.riser_tension_N) + 1e-6);
+        EXPECT_NEAR(ne.prep.riser_tension_N[0], kane.riser_tension_N[0],
+                    1e-9 * std::abs(kane.riser_tension_N[0]) + 1e-6);
       }
     }
   }
@@ -173,10 +173,10 @@ TEST(NewtonEuler, FreeFallingStraightSystemHasNoJointReactions) {
     UVec u = UVec::Zero();
     q[system::kThetaPay] = tilt;
     q[system::kX0] = 1000.0;
-    q[kLRiser] = p.riser.unstretched_length_m;
+    q[kLRiser] = p.legs[0].riser.unstretched_length_m;
     u[system::kX0] = -60.0;
     evaluate(model, 0.0, q, u, ne);
-    const double weight = p.parachute.mass_kg * p.environment.gravity_m_per_s2;
+    const double weight = p.legs[0].parachute.mass_kg * p.environment.gravity_m_per_s2;
     EXPECT_LT(ne.reactions.f_J1_N.norm(), 1e-9 * weight) << tilt;
     EXPECT_LT(ne.reactions.f_J2_N.norm(), 1e-9 * weight) << tilt;
     EXPECT_LT(std::abs(ne.reactions.couple_J1_Nm), 1e-9 * weight) << tilt;
@@ -190,16 +190,16 @@ TEST(NewtonEuler, FreeFallingStraightSystemHasNoJointReactions) {
 TEST(NewtonEuler, StretchedStraightSystemLeavesTheAxialLoadToTheSpring) {
   for (double riser_mass : {1e-6, 14.594}) {
     system::PrpsParams p = test::srb_params();
-    p.riser.mass_kg = riser_mass;
+    p.legs[0].riser.mass_kg = riser_mass;
     const system::PrpsModel model(p);
     Workspace ne;
     QVec q = QVec::Zero();
     UVec u = UVec::Zero();
     q[system::kThetaPay] = 0.3;
     q[system::kX0] = 1000.0;
-    q[kLRiser] = p.riser.unstretched_length_m + 0.05;
+    q[kLRiser] = p.legs[0].riser.unstretched_length_m + 0.05;
     evaluate(model, 0.0, q, u, ne);
-    const double T = ne.prep.riser_tension_N;
+    const double T = ne.prep.riser_tension_N[0];
     ASSERT_GT(T, 1e5);
     const Vec3 x = ne.prep.kin[kRiser].C_N_B.col(0);
     const JointReactions& r = ne.reactions;
@@ -209,7 +209,7 @@ TEST(NewtonEuler, StretchedStraightSystemLeavesTheAxialLoadToTheSpring) {
     // Riser axial equation m2 a_O2 . x = -m2 g x_N + 2 F_J1 . x with a_O2 the mean of the ends'
     // accelerations, T/m1 up and T/m3 down (to first order in m2/m).
     const double expected =
-        0.25 * riser_mass * T * (1.0 / p.payload.mass_kg - 1.0 / p.parachute.mass_kg);
+        0.25 * riser_mass * T * (1.0 / p.payload.mass_kg - 1.0 / p.legs[0].parachute.mass_kg);
     EXPECT_NEAR(x.dot(r.f_J1_N), expected, 0.02 * std::abs(expected) + 1e-9 * T) << riser_mass;
     if (riser_mass < 1e-3) {
       EXPECT_LT(std::abs(x.dot(r.f_J1_N)), 1e-9 * T);

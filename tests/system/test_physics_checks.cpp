@@ -45,19 +45,19 @@ TEST(PhysicsChecks, LoneParachuteReturnsToZeroAngleOfAttack) {
   PrpsParams& p = sc.params;
   p.payload.mass_kg = 1.0;
   p.payload.inertia_B1_kg_m2 = Vec3(1e-3, 1e-3, 1e-3).asDiagonal();
-  p.payload.r_J1_O1_B1_m = Vec3(1e-3, 0.0, 0.0);
-  p.aero.payload.reset();
-  p.aero.parachute->coefficients.normal.p[1] = 1.5;
-  p.riser.law = models::RiserLaw::kRigid;
-  sc.q0[kLRiser] = p.riser.unstretched_length_m;
+  p.legs[0].r_J1_O1_B1_m = Vec3(1e-3, 0.0, 0.0);
+  p.payload.aero.reset();
+  p.legs[0].parachute.aero->coefficients.normal.p[1] = 1.5;
+  p.legs[0].riser.law = models::RiserLaw::kRigid;
+  sc.q0[kLRiser] = p.legs[0].riser.unstretched_length_m;
   sc.q0[kThetaPar] = 10.0 * kDegToRad;
-  const double weight = (p.payload.mass_kg + p.riser.mass_kg + 2210.991) * 9.80665;
-  sc.u0[kX0] = -std::sqrt(2.0 * weight / (1.0 * 0.5755 * p.aero.parachute->ref_area_m2));
+  const double weight = (p.payload.mass_kg + p.legs[0].riser.mass_kg + 2210.991) * 9.80665;
+  sc.u0[kX0] = -std::sqrt(2.0 * weight / (1.0 * 0.5755 * p.legs[0].parachute.aero->ref_area_m2));
   sc.run.output_interval_s = 0.5;
   const PrpsModel model(p);
   Workspace ws;
   evaluate(model, 0.0, sc.q0, sc.u0, ws);
-  EXPECT_NEAR(ws.inputs.aero_parachute.alpha_total_rad, 10.0 * kDegToRad, 1e-9);
+  EXPECT_NEAR(ws.inputs.canopies[0].aero.alpha_total_rad, 10.0 * kDegToRad, 1e-9);
   const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
   ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
   // Largest alpha_T over the last 10 s.
@@ -70,7 +70,7 @@ TEST(PhysicsChecks, LoneParachuteReturnsToZeroAngleOfAttack) {
     for (int k = 0; k < kNq; ++k) q[k] = h.at(i, 1 + static_cast<std::size_t>(k));
     for (int k = 0; k < kNu; ++k) u[k] = h.at(i, 1 + kNq + static_cast<std::size_t>(k));
     evaluate(model, h.at(i, 0), q, u, ws);
-    alpha_max = std::max(alpha_max, ws.inputs.aero_parachute.alpha_total_rad);
+    alpha_max = std::max(alpha_max, ws.inputs.canopies[0].aero.alpha_total_rad);
   }
   EXPECT_LT(alpha_max, 0.5 * kDegToRad);
 }
@@ -113,10 +113,10 @@ TEST(PhysicsChecks, PendulumPeriodMatchesCompoundPendulumEstimate) {
   evaluate(model, 0.0, sc.q0, sc.u0, ws);
   const PrpsParams& p = sc.params;
   const double g = p.environment.gravity_m_per_s2, m1 = p.payload.mass_kg;
-  const double i1 = p.payload.inertia_B1_kg_m2(1, 1), d = p.payload.r_J1_O1_B1_m.x();
-  const double l = sc.q0[kLRiser], l1 = p.aero.parachute_reference_distance_m;
+  const double i1 = p.payload.inertia_B1_kg_m2(1, 1), d = p.legs[0].r_J1_O1_B1_m.x();
+  const double l = sc.q0[kLRiser], l1 = p.legs[0].parachute.reference_distance_m;
   const double e = l1 - ws.geometry.cg_offset_B[kParachute].x();
-  const double m3 = model.canopy()->parachute_mass_kg(), m3t = ws.inertia[kParachute].mass_kg;
+  const double m3 = model.canopy(0)->parachute_mass_kg(), m3t = ws.inertia[kParachute].mass_kg;
   const double i3 = ws.inertia[kParachute].inertia_B(1, 1);
   const Vec3 arm(l1, l, d);  // lateral SRB CG displacement per link angle
   Mat3 mass = m1 * arm * arm.transpose();
@@ -139,7 +139,7 @@ TEST(PhysicsChecks, MirroredProblemHasMirroredMotion) {
   io::Scenario sc = io::load_scenario(scenario_path("end_to_end"));
   sc.params.aero.velocity_at_reference_point = false;
   PrpsParams mirrored = sc.params;
-  mirrored.payload.r_J1_O1_B1_m.y() = -mirrored.payload.r_J1_O1_B1_m.y();
+  mirrored.legs[0].r_J1_O1_B1_m.y() = -mirrored.legs[0].r_J1_O1_B1_m.y();
   // Y_N is east (launch azimuth 0).
   ASSERT_EQ(sc.params.environment.launch_azimuth_rad, 0.0);
   for (models::WindPoint& w : mirrored.environment.wind) w.east_m_per_s = -w.east_m_per_s;
@@ -164,9 +164,9 @@ TEST(PhysicsChecks, MirroredProblemHasMirroredMotion) {
       << "udot:\n"
       << ws.udot.transpose() << "\nmirrored:\n"
       << ws_m.udot.transpose();
-  EXPECT_GT(ws.inputs.aero_parachute.alpha_total_rad, 0.0);
-  EXPECT_NEAR(ws_m.inputs.aero_parachute.alpha_total_rad, ws.inputs.aero_parachute.alpha_total_rad,
-              1e-12);
+  EXPECT_GT(ws.inputs.canopies[0].aero.alpha_total_rad, 0.0);
+  EXPECT_NEAR(ws_m.inputs.canopies[0].aero.alpha_total_rad,
+              ws.inputs.canopies[0].aero.alpha_total_rad, 1e-12);
 }
 
 // Scenario errors of the physics keys, table-driven on the shipped end-to-end scenario.

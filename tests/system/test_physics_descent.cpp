@@ -40,10 +40,11 @@ TEST(PhysicsDescent, TerminalSpeedMatchesWeightOverDrag) {
   const PrpsParams& p = sc.params;
   const double g = p.environment.gravity_m_per_s2;
   const double weight =
-      (p.payload.mass_kg + p.riser.mass_kg + model.canopy()->parachute_mass_kg()) * g;
+      (p.payload.mass_kg + p.legs[0].riser.mass_kg + model.canopy(0)->parachute_mass_kg()) * g;
   // Sum of C_A(0) S over both bodies (Eq. 39 at alpha_T = 0, f_inf = 1).
-  const double cas = p.aero.payload->coefficients.axial(0.0) * p.aero.payload->ref_area_m2 +
-                     p.aero.parachute->coefficients.axial(0.0) * p.aero.parachute->ref_area_m2;
+  const double cas =
+      p.payload.aero->coefficients.axial(0.0) * p.payload.aero->ref_area_m2 +
+      p.legs[0].parachute.aero->coefficients.axial(0.0) * p.legs[0].parachute.aero->ref_area_m2;
   const double v_terminal = std::sqrt(2.0 * weight / (rho * cas));
   EXPECT_NEAR(-r.u_final[kX0], v_terminal, 0.005 * v_terminal);
 }
@@ -62,13 +63,14 @@ TEST(PhysicsDescent, SteadyRiserStretchIsTensionOverStiffness) {
   long n = 0;
   for (std::size_t i = 0; i < h.rows(); ++i) {
     if (h.at(i, it) < 40.0) continue;
-    sum_stretch += h.at(i, il) - sc.params.riser.unstretched_length_m;
+    sum_stretch += h.at(i, il) - sc.params.legs[0].riser.unstretched_length_m;
     sum_tension += h.at(i, iT);
     ++n;
   }
   ASSERT_GT(n, 100);
   const double stretch = sum_stretch / static_cast<double>(n);
-  EXPECT_NEAR(stretch, sum_tension / static_cast<double>(n) / sc.params.riser.stiffness_N_per_m,
+  EXPECT_NEAR(stretch,
+              sum_tension / static_cast<double>(n) / sc.params.legs[0].riser.stiffness_N_per_m,
               0.01 * stretch);
 }
 
@@ -78,14 +80,14 @@ TEST(PhysicsDescent, ClosedParachuteLeavesThePayloadAlone) {
   io::Scenario sc = uniform_air_srb(1.1);
   models::InflationParams f;
   f.line_stretch_time_s = 1e6;
-  sc.params.parachute.inflation = f;
-  sc.q0[kLRiser] = sc.params.riser.unstretched_length_m;
+  sc.params.legs[0].parachute.inflation = f;
+  sc.q0[kLRiser] = sc.params.legs[0].riser.unstretched_length_m;
   const PrpsModel model(sc.params);
   Workspace ws;
   evaluate(model, 0.0, sc.q0, sc.u0, ws);
-  EXPECT_EQ(ws.inputs.f_inf, 0.0);
-  EXPECT_EQ(ws.inputs.aero_force_parachute_N.norm(), 0.0);
-  const models::AeroParams& a = *sc.params.aero.payload;
+  EXPECT_EQ(ws.inputs.canopies[0].f_inf, 0.0);
+  EXPECT_EQ(ws.inputs.canopies[0].aero_force_N.norm(), 0.0);
+  const models::AeroParams& a = *sc.params.payload.aero;
   const double v = -sc.u0[kX0];
   const double drag = 0.5 * 1.1 * v * v * a.ref_area_m2 * a.coefficients.axial(0.0);
   const double g = sc.params.environment.gravity_m_per_s2;

@@ -39,14 +39,14 @@ TEST(PrpsDynamics, BodiesWithoutRelativeMotionFallTogetherAtG) {
   QVec q;
   UVec u;
   for (double tilt : {0.0, 0.35, -1.2}) {
-    straight_state(p, p.riser.unstretched_length_m, tilt, q, u);
+    straight_state(p, p.legs[0].riser.unstretched_length_m, tilt, q, u);
     u[kX0] = -60.0;
     u[kY0] = 3.0;
     evaluate(model, 0.0, q, u, ws);
     UVec expected = UVec::Zero();
     expected[kX0] = -p.environment.gravity_m_per_s2;
     EXPECT_LT((ws.udot - expected).norm(), 1e-11) << "tilt " << tilt;
-    EXPECT_EQ(ws.riser_tension_N, 0.0);
+    EXPECT_EQ(ws.riser_tension_N[0], 0.0);
   }
 }
 
@@ -55,7 +55,7 @@ TEST(PrpsDynamics, FreeFallTrajectoryIsParabolic) {
   const PrpsModel model(p);
   QVec q;
   UVec u;
-  straight_state(p, p.riser.unstretched_length_m, 0.4, q, u);
+  straight_state(p, p.legs[0].riser.unstretched_length_m, 0.4, q, u);
   u[kX0] = -60.0;
   sim::IntegratorSettings s;
   s.rel_tol = 1e-11;
@@ -67,7 +67,7 @@ TEST(PrpsDynamics, FreeFallTrajectoryIsParabolic) {
   EXPECT_NEAR(r.q_final[kX0], 1000.0 - 60.0 * t - 0.5 * g * t * t, 1e-8);
   EXPECT_NEAR(r.u_final[kX0], -60.0 - g * t, 1e-9);
   EXPECT_NEAR(r.q_final[kThetaPay], 0.4, 1e-12);
-  EXPECT_NEAR(r.q_final[kLRiser], p.riser.unstretched_length_m, 1e-9);  // round-off only
+  EXPECT_NEAR(r.q_final[kLRiser], p.legs[0].riser.unstretched_length_m, 1e-9);  // round-off only
 }
 
 // Energy with the damper off over 100 s with the adaptive integrator. The riser of vacuum_check
@@ -76,7 +76,7 @@ TEST(PrpsDynamics, FreeFallTrajectoryIsParabolic) {
 // without FMA); the bound keeps 10x the larger.
 TEST(PrpsDynamics, EnergyIsConservedWithoutDamping) {
   io::Scenario sc = vacuum_check();
-  sc.params.riser.damping_N_s_per_m = 0.0;
+  sc.params.legs[0].riser.damping_N_s_per_m = 0.0;
   sc.run.end_time_s = 100.0;
   sc.run.output_interval_s = 0.5;
   sc.run.stop_at_ground = false;
@@ -117,8 +117,8 @@ TEST(PrpsDynamics, AngularMomentumAboutTheSystemCgIsConserved) {
     const Momentum m = momentum(wo);
     worst = std::max(worst, (m.angular_about_cm_N - h0).norm() / h0.norm());
     // Linear momentum changes only by the weight (all mass is weighed in vacuum).
-    const double weight = (model.params().payload.mass_kg + model.params().riser.mass_kg +
-                           model.params().parachute.mass_kg) *
+    const double weight = (model.params().payload.mass_kg + model.params().legs[0].riser.mass_kg +
+                           model.params().legs[0].parachute.mass_kg) *
                           model.params().environment.gravity_m_per_s2;
     EXPECT_LT((m.linear_N - p0 - Vec3(-weight * t, 0, 0)).norm(), 1e-6 * p0.norm());
     return true;
@@ -132,7 +132,7 @@ TEST(PrpsDynamics, AngularMomentumAboutTheSystemCgIsConserved) {
 // Time for the stretched riser of the straight system released at rest in vacuum to return to
 // its unstretched length, and the period of the two-way spring.
 double reduced_mass(const PrpsParams& p) {
-  const double m1 = p.payload.mass_kg, m3 = p.parachute.mass_kg;
+  const double m1 = p.payload.mass_kg, m3 = p.legs[0].parachute.mass_kg;
   return m1 * m3 / (m1 + m3);
 }
 
@@ -141,13 +141,13 @@ double reduced_mass(const PrpsParams& p) {
 sim::IntegrationResult<kNy> riser_spring_run(models::RiserLaw law, double stretch_m,
                                              sim::Event<kNy> event, double t_end_s, PrpsParams& p) {
   p = test::srb_params();
-  p.riser.mass_kg = 1e-6;
-  p.riser.damping_N_s_per_m = 0.0;
-  p.riser.law = law;
+  p.legs[0].riser.mass_kg = 1e-6;
+  p.legs[0].riser.damping_N_s_per_m = 0.0;
+  p.legs[0].riser.law = law;
   const PrpsModel model(p);
   QVec q;
   UVec u;
-  straight_state(p, p.riser.unstretched_length_m + stretch_m, 0.0, q, u);
+  straight_state(p, p.legs[0].riser.unstretched_length_m + stretch_m, 0.0, q, u);
   YVec y0;
   y0 << q, u;
   Workspace ws;
@@ -161,42 +161,42 @@ sim::IntegrationResult<kNy> riser_spring_run(models::RiserLaw law, double stretc
 
 TEST(PrpsDynamics, StretchedRiserReturnsAfterAQuarterPeriod) {
   PrpsParams p;
-  const double L0 = test::srb_params().riser.unstretched_length_m;
+  const double L0 = test::srb_params().legs[0].riser.unstretched_length_m;
   const auto r = riser_spring_run(
       models::RiserLaw::kTensionOnly, 0.05,
       {"slack", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, -1, true}, 1.0, p);
   ASSERT_EQ(r.reason, sim::StopReason::kTerminalEvent) << r.message;
   const double quarter =
-      0.5 * std::numbers::pi * std::sqrt(reduced_mass(p) / p.riser.stiffness_N_per_m);
+      0.5 * std::numbers::pi * std::sqrt(reduced_mass(p) / p.legs[0].riser.stiffness_N_per_m);
   EXPECT_NEAR(r.t, quarter, 1e-9 * quarter + 1e-12);
 }
 
 TEST(PrpsDynamics, TwoWaySpringOscillatesAtItsNaturalFrequency) {
   PrpsParams p;
-  const double L0 = test::srb_params().riser.unstretched_length_m;
+  const double L0 = test::srb_params().legs[0].riser.unstretched_length_m;
   // Compressed by 3 cm: the two-way spring pushes.
   const auto r = riser_spring_run(
       models::RiserLaw::kLinearTwoWay, -0.03,
       {"rising", [L0](double, const YVec& y) { return y[kLRiser] - L0; }, +1, false}, 0.5, p);
   ASSERT_GE(r.events.size(), 3u);
-  const double omega = std::sqrt(p.riser.stiffness_N_per_m / reduced_mass(p));
+  const double omega = std::sqrt(p.legs[0].riser.stiffness_N_per_m / reduced_mass(p));
   const double period = 2.0 * std::numbers::pi / omega;
   EXPECT_NEAR(r.events[0].t, 0.25 * period, 1e-9 * period);
   EXPECT_NEAR(r.events[2].t - r.events[1].t, period, 1e-9 * period);
   // The tension-only riser, compressed, stays slack: nothing happens.
-  p.riser.law = models::RiserLaw::kTensionOnly;
+  p.legs[0].riser.law = models::RiserLaw::kTensionOnly;
   const PrpsModel slack(p);
   QVec q;
   UVec u;
-  straight_state(p, p.riser.unstretched_length_m - 0.03, 0.0, q, u);
+  straight_state(p, p.legs[0].riser.unstretched_length_m - 0.03, 0.0, q, u);
   Workspace ws;
   evaluate(slack, 0.0, q, u, ws);
-  EXPECT_EQ(ws.riser_tension_N, 0.0);
+  EXPECT_EQ(ws.riser_tension_N[0], 0.0);
 }
 
 TEST(PrpsDynamics, RigidRiserHoldsItsLengthAndReportsTheConstraintTension) {
   io::Scenario sc = vacuum_check();
-  sc.params.riser.law = models::RiserLaw::kRigid;
+  sc.params.legs[0].riser.law = models::RiserLaw::kRigid;
   sc.run.end_time_s = 3.0;
   const PrpsModel model(sc.params);
   const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
@@ -299,7 +299,7 @@ TEST(PrpsDynamics, DerivativesFillMatchesTheFullEvaluationBitForBit) {
       q[i] += jitter(rng);
       u[i] += jitter(rng);
     }
-    const double l0 = sc.params.riser.unstretched_length_m;
+    const double l0 = sc.params.legs[0].riser.unstretched_length_m;
     q[kLRiser] = trial % 2 == 0 ? 0.5 * l0 : 1.001 * l0;
     u[kLRiser] = 5.0 + 10.0 * jitter(rng);
     const double t = 1.5 + 0.5 * trial;  // from the first inflation (line stretch at 1.28 s) on
@@ -317,8 +317,9 @@ TEST(PrpsDynamics, DerivativesFillMatchesTheFullEvaluationBitForBit) {
       EXPECT_EQ(full.loads[k].force_N, lean.loads[k].force_N) << "trial " << trial;
       EXPECT_EQ(full.loads[k].moment_B, lean.loads[k].moment_B) << "trial " << trial;
     }
-    EXPECT_EQ(full.riser_tension_N, lean.riser_tension_N);
-    EXPECT_EQ(full.inputs.transfer_mass_rate_kg_per_s, lean.inputs.transfer_mass_rate_kg_per_s);
+    EXPECT_EQ(full.riser_tension_N[0], lean.riser_tension_N[0]);
+    EXPECT_EQ(full.inputs.canopies[0].transfer_mass_rate_kg_per_s,
+              lean.inputs.canopies[0].transfer_mass_rate_kg_per_s);
     // The full evaluation really had the sources the lean one skips recording.
     EXPECT_NE(full.load_by_source[kParachute][kAero].force_N.norm(), 0.0);
     if (trial % 2 == 0) {
@@ -337,9 +338,9 @@ TEST(PrpsDynamics, DerivativesOfANonFiniteStateAreNaN) {
   y << sc.q0, sc.u0;
   derivatives(model, 0.0, y, dydt, ws);
   EXPECT_TRUE(dydt.allFinite());
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     for (int i = 0; i < kNy; ++i) {
       YVec z = y;
       z[i] = bad;

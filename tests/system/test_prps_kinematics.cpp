@@ -47,11 +47,12 @@ TEST_P(PrpsKinematics, PositionsFollowEqs15And16) {
   const auto& p = model.params();
   const Vec3 x_B2 = s.C_N_B[kRiser].col(0), x_B3 = s.C_N_B[kParachute].col(0);
   EXPECT_LT((s.r_N[kPayload] - q.segment<3>(kX0)).norm(), 1e-12);
-  EXPECT_LT((s.r_J1_N - (s.r_N[kPayload] + s.C_N_B[kPayload] * p.payload.r_J1_O1_B1_m)).norm(),
+  EXPECT_LT((s.r_J1_N - (s.r_N[kPayload] + s.C_N_B[kPayload] * p.legs[0].r_J1_O1_B1_m)).norm(),
             1e-10);
   EXPECT_LT((s.r_N[kRiser] - (s.r_J1_N + 0.5 * q[kLRiser] * x_B2)).norm(), 1e-10);
   EXPECT_LT((s.r_J2_N - (s.r_J1_N + q[kLRiser] * x_B2)).norm(), 1e-10);
-  EXPECT_LT((s.r_N[kParachute] - (s.r_J2_N + p.parachute.cg_distance_m * x_B3)).norm(), 1e-10);
+  EXPECT_LT((s.r_N[kParachute] - (s.r_J2_N + p.legs[0].parachute.cg_distance_m * x_B3)).norm(),
+            1e-10);
   // C_N_B2 = C_N_B1 C_B1_B2 and C_N_B3 = C_N_B2 C_B2_B3 are rotations.
   for (int k = 0; k < kNb; ++k) {
     EXPECT_LT((s.C_N_B[k].transpose() * s.C_N_B[k] - Mat3::Identity()).norm(), 1e-14);
@@ -75,16 +76,18 @@ TEST_P(PrpsKinematics, PartialVelocitiesMatchFiniteDifferences) {
   for (int k = 0; k < kNb; ++k) {
     // Eq. 20: v = V u against d r / dt.
     const Vec3 v_fd = (plus.r_N[k] - minus.r_N[k]) / (2 * h);
-    EXPECT_LT((multibody::dense_V_N<kPrpsTopology>(kin, k) * u - v_fd).norm(),
+    EXPECT_LT((multibody::dense_V_N<PaperLayout::kTopology>(kin, k) * u - v_fd).norm(),
               1e-6 * (1 + v_fd.norm()))
         << "body " << k;
-    EXPECT_LT((multibody::dense_V_N<kPrpsTopology>(kin, k) * u - kin[k].cg.v_N).norm(), 1e-10);
+    EXPECT_LT((multibody::dense_V_N<PaperLayout::kTopology>(kin, k) * u - kin[k].cg.v_N).norm(),
+              1e-10);
     // Eq. 12: omega = Omega u against C^T dC/dt.
     const Mat3 dC = (plus.C_N_B[k] - minus.C_N_B[k]) / (2 * h);
     const Vec3 w_fd = vee(kin[k].C_N_B.transpose() * dC);
-    EXPECT_LT((multibody::dense_Omega_B<kPrpsTopology>(kin, k) * u - w_fd).norm(), 1e-7)
+    EXPECT_LT((multibody::dense_Omega_B<PaperLayout::kTopology>(kin, k) * u - w_fd).norm(), 1e-7)
         << "body " << k;
-    EXPECT_LT((multibody::dense_Omega_B<kPrpsTopology>(kin, k) * u - kin[k].w_NB_B).norm(), 1e-12);
+    EXPECT_LT((multibody::dense_Omega_B<PaperLayout::kTopology>(kin, k) * u - kin[k].w_NB_B).norm(),
+              1e-12);
   }
 }
 
@@ -106,11 +109,12 @@ TEST_P(PrpsKinematics, RemainderAccelerationsMatchFiniteDifferences) {
   for (int k = 0; k < kNb; ++k) {
     // Eq. 21: a = V udot + a_r against d v / dt.
     const Vec3 a_fd = (plus.v_N[k] - minus.v_N[k]) / (2 * h);
-    const Vec3 a = multibody::dense_V_N<kPrpsTopology>(kin, k) * udot + kin[k].cg.a_r_N;
+    const Vec3 a = multibody::dense_V_N<PaperLayout::kTopology>(kin, k) * udot + kin[k].cg.a_r_N;
     EXPECT_LT((a - a_fd).norm(), 1e-5 * (1 + a_fd.norm())) << "body " << k;
     // Eq. 13: alpha = Omega udot + alpha_r against d omega / dt (body components).
     const Vec3 alpha_fd = (plus.w_B[k] - minus.w_B[k]) / (2 * h);
-    const Vec3 alpha = multibody::dense_Omega_B<kPrpsTopology>(kin, k) * udot + kin[k].alpha_r_B;
+    const Vec3 alpha =
+        multibody::dense_Omega_B<PaperLayout::kTopology>(kin, k) * udot + kin[k].alpha_r_B;
     EXPECT_LT((alpha - alpha_fd).norm(), 1e-7 * (1 + alpha_fd.norm())) << "body " << k;
   }
 }
@@ -118,7 +122,7 @@ TEST_P(PrpsKinematics, RemainderAccelerationsMatchFiniteDifferences) {
 TEST_P(PrpsKinematics, MassMatrixIsSymmetricPositiveDefinite) {
   std::mt19937 rng(static_cast<unsigned>(GetParam()) + 2000u);
   auto params = test::srb_params();
-  params.riser.mass_kg = 1e-6;  // the validation case's near-massless riser
+  params.legs[0].riser.mass_kg = 1e-6;  // the validation case's near-massless riser
   const PrpsModel model(params);
   Workspace ws;
   QVec q;

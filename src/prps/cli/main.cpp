@@ -107,8 +107,9 @@ int compare_command(const std::string& scenario_file, const std::string& out_dir
 
 int eom_command(const std::string& scenario_file, const std::string& state_file, double t) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
-  const prps::io::StateInput state = prps::io::read_state_json(state_file);
   const prps::system::PrpsModel model(sc.params);
+  const prps::io::StateInput state =
+      prps::io::read_state_json(state_file, prps::system::state_names(model));
   std::cout << prps::io::eom_report(model, t, state.q, state.u).dump(2) << "\n";
   return kOk;
 }
@@ -118,7 +119,9 @@ int eom_command(const std::string& scenario_file, const std::string& state_file,
 namespace {
 
 int run_cli(int argc, char** argv) {
-  CLI::App app{"prps: 12-DoF Parachute-Riser-Payload System simulator (matrix-form Kane)"};
+  CLI::App app{
+      "prps: multibody parachute descent simulator: payload, elastic risers and 1 to 4 canopies "
+      "(matrix-form Kane)"};
   app.set_version_flag("--version", std::string(PRPS_VERSION));
   app.require_subcommand(1);
 

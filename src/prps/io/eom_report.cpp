@@ -1,8 +1,11 @@
 #include "prps/io/eom_report.hpp"
 
+#include <algorithm>
 #include <fstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "prps/io/output_files.hpp"
 #include "prps/io/toml_reader.hpp"
@@ -15,34 +18,31 @@ nlohmann::json vec_json(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-template <int R, int C>
-nlohmann::json mat_json(const Mat<R, C>& m) {
+nlohmann::json mat_json(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < R; ++i) {
+  for (int i = 0; i < m.rows(); ++i) {
     nlohmann::json row = nlohmann::json::array();
-    for (int j = 0; j < C; ++j) row.push_back(m(i, j));
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
     rows.push_back(row);
   }
   return rows;
 }
 
-template <std::size_t N>
-void read_named(const nlohmann::json& obj, const std::array<std::string_view, N>& names,
-                const std::string& group, const std::string& file, double* out) {
+sim::StateVector read_named(const nlohmann::json& obj, const std::vector<std::string>& names,
+                            const std::string& group, const std::string& file) {
   if (!obj.is_object()) {
     throw ScenarioError(
         fmt::format("{}: key '{}': expected an object {{name: value}}", file, group));
   }
   for (const auto& [key, value] : obj.items()) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
-      std::string known;
-      for (auto n : names) known += fmt::format("{}{}", known.empty() ? "" : ", ", n);
-      throw ScenarioError(
-          fmt::format("{}: unknown key '{}.{}': expected one of {}", file, group, key, known));
+      throw ScenarioError(fmt::format("{}: unknown key '{}.{}': expected one of {}", file, group,
+                                      key, fmt::join(names, ", ")));
     }
   }
-  for (std::size_t i = 0; i < N; ++i) {
-    const std::string key(names[i]);
+  sim::StateVector out(static_cast<Eigen::Index>(names.size()));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string& key = names[i];
     if (!obj.contains(key)) {
       throw ScenarioError(
           fmt::format("{}: missing key '{}.{}': expected a number (SI units)", file, group, key));
@@ -52,13 +52,15 @@ void read_named(const nlohmann::json& obj, const std::array<std::string_view, N>
       throw ScenarioError(
           fmt::format("{}: key '{}.{}': expected a number, got {}", file, group, key, v.dump()));
     }
-    out[i] = v.get<double>();
+    out[static_cast<Eigen::Index>(i)] = v.get<double>();
   }
+  return out;
 }
 
 }  // namespace
 
-StateInput state_from_json(const nlohmann::json& j, const std::string& name) {
+StateInput state_from_json(const nlohmann::json& j, const std::string& name,
+                           const system::StateNames& names) {
   if (!j.is_object())
     throw ScenarioError(fmt::format("{}: expected an object with keys 'q' and 'u'", name));
   for (const auto& [key, value] : j.items()) {
@@ -71,12 +73,12 @@ StateInput state_from_json(const nlohmann::json& j, const std::string& name) {
     if (!j.contains(key)) throw ScenarioError(fmt::format("{}: missing key '{}'", name, key));
   }
   StateInput s;
-  read_named(j.at("q"), system::kQNames, "q", name, s.q.data());
-  read_named(j.at("u"), system::kUNames, "u", name, s.u.data());
+  s.q = read_named(j.at("q"), names.q, "q", name);
+  s.u = read_named(j.at("u"), names.u, "u", name);
   return s;
 }
 
-StateInput read_state_json(const std::string& file) {
+StateInput read_state_json(const std::string& file, const system::StateNames& names) {
   std::ifstream in(file);
   if (!in) throw ScenarioError(fmt::format("{}: cannot read state file", file));
   nlohmann::json j;
@@ -85,49 +87,81 @@ StateInput read_state_json(const std::string& file) {
   } catch (const nlohmann::json::parse_error& e) {
     throw ScenarioError(fmt::format("{}: JSON syntax error: {}", file, e.what()));
   }
-  return state_from_json(j, file);
+  return state_from_json(j, file, names);
 }
 
-nlohmann::json eom_report(const system::PrpsModel& model, double t, const system::QVec& q,
-                          const system::UVec& u) {
-  system::Workspace ws;
-  system::evaluate(model, t, q, u, ws);
-  const system::PrpsParams& p = model.params();
-  nlohmann::json out;
-  out["t"] = t;
-  // The resolved parameter values at this state.
-  out["params"] = {
-      {"g", p.environment.gravity_m_per_s2},
-      {"m1", p.payload.mass_kg},
-      {"I1", mat_json<3, 3>(p.payload.inertia_B1_kg_m2)},
-      {"r_J1", vec_json(p.payload.r_J1_O1_B1_m)},
-      {"m2", p.riser.mass_kg},
-      {"L0", p.riser.unstretched_length_m},
-      {"K", p.riser.stiffness_N_per_m},
-      {"zeta", p.riser.damping_N_s_per_m},
-      {"m3", model.canopy() ? model.canopy()->parachute_mass_kg() : p.parachute.mass_kg},
-      {"m3A", model.canopy() ? ws.inputs.canopy.apparent_mass_kg : p.parachute.apparent_mass_kg},
-      {"f_inf", ws.inputs.f_inf},
-      {"I3", mat_json<3, 3>(ws.inertia[system::kParachute].inertia_B)},
-      {"Lcm", ws.geometry.cg_offset_B[system::kParachute].x()}};
-  out["q"] = q_json(q);
-  out["u"] = u_json(u);
-  out["qdot"] = q_json(ws.qdot);
-  out["udot"] = u_json(ws.udot);
-  out["mass_matrix"] = mat_json<system::kNu, system::kNu>(ws.kane.mass_matrix);
-  nlohmann::json loads = nlohmann::json::object();
-  for (int k = 0; k < system::kNb; ++k) {
-    nlohmann::json body = nlohmann::json::object();
-    for (int s = 0; s < system::kNumLoadSources; ++s) {
-      const auto& l = ws.load_by_source[k][s];
-      body[system::kLoadSourceNames[s]] = {{"force_N", vec_json(l.force_N)},
-                                           {"moment_B", vec_json(l.moment_B)}};
+nlohmann::json eom_report(const system::PrpsModel& model, double t, const sim::StateVector& q,
+                          const sim::StateVector& u) {
+  return system::dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    if (q.size() != L::kNq || u.size() != L::kNu) {
+      throw std::invalid_argument(
+          fmt::format("eom: the system has {} coordinates and {} speeds", L::kNq, L::kNu));
     }
-    loads[std::string(system::kBodyNames[k])] = body;
-  }
-  out["loads"] = loads;
-  out["riser_tension_N"] = ws.riser_tension_N;
-  return out;
+    system::WorkspaceOf<L> ws;
+    const Vec<L::kNq> qv = q;
+    const Vec<L::kNu> uv = u;
+    system::evaluate<L>(model, t, qv, uv, ws);
+    const system::PrpsParams& p = model.params();
+    const system::StateNames names = system::state_names(model);
+    nlohmann::json out;
+    out["t"] = t;
+    // The resolved parameter values at this state: the payload's, then each canopy's (for one
+    // canopy at the top level, as the paper names them).
+    out["params"] = {{"g", p.environment.gravity_m_per_s2},
+                     {"m1", p.payload.mass_kg},
+                     {"I1", mat_json(p.payload.inertia_B1_kg_m2)}};
+    nlohmann::json canopies = nlohmann::json::array();
+    for (int i = 0; i < L::kCanopies; ++i) {
+      const system::LegParams& leg = p.legs[i];
+      const system::CanopyInputs& in = ws.inputs.canopies[i];
+      nlohmann::json c = {
+          {"name", leg.name},
+          {"r_J1", vec_json(leg.r_J1_O1_B1_m)},
+          {"m2", leg.riser.mass_kg},
+          {"L0", leg.riser.unstretched_length_m},
+          {"K", leg.riser.stiffness_N_per_m},
+          {"zeta", leg.riser.damping_N_s_per_m},
+          {"m3", model.canopy(i) ? model.canopy(i)->parachute_mass_kg() : leg.parachute.mass_kg},
+          {"m3A", model.canopy(i) ? in.canopy.apparent_mass_kg : leg.parachute.apparent_mass_kg},
+          {"f_inf", in.f_inf},
+          {"I3", mat_json(ws.inertia[L::canopy_body(i)].inertia_B)},
+          {"Lcm", ws.geometry.cg_offset_B[L::canopy_body(i)].x()},
+          {"riser_tension_N", ws.riser_tension_N[i]}};
+      if (L::kCanopies == 1 && !L::kConfluence) {
+        for (auto& [key, value] : c.items()) {
+          if (key != "name" && key != "riser_tension_N") out["params"][key] = value;
+        }
+      }
+      canopies.push_back(c);
+    }
+    out["params"]["canopies"] = canopies;
+    const auto named = [](const std::vector<std::string>& keys, const auto& v) {
+      nlohmann::json j = nlohmann::json::object();
+      for (std::size_t i = 0; i < keys.size(); ++i) j[keys[i]] = v[static_cast<int>(i)];
+      return j;
+    };
+    out["q"] = named(names.q, qv);
+    out["u"] = named(names.u, uv);
+    out["qdot"] = named(names.q, ws.qdot);
+    out["udot"] = named(names.u, ws.udot);
+    out["mass_matrix"] = mat_json(ws.kane.mass_matrix);
+    nlohmann::json loads = nlohmann::json::object();
+    const std::vector<std::string> bodies = system::body_names(model);
+    for (int k = 0; k < L::kNb; ++k) {
+      nlohmann::json body = nlohmann::json::object();
+      for (int s = 0; s < system::kNumLoadSources; ++s) {
+        const auto& l = ws.load_by_source[k][s];
+        body[system::kLoadSourceNames[s]] = {{"force_N", vec_json(l.force_N)},
+                                             {"moment_B", vec_json(l.moment_B)}};
+      }
+      loads[bodies[k]] = body;
+    }
+    out["loads"] = loads;
+    out["riser_tension_N"] = ws.riser_tension_N[0];
+    if constexpr (L::kConfluence) out["confluence_tension_N"] = ws.confluence_tension_N;
+    return out;
+  });
 }
 
 }  // namespace prps::io

@@ -1,5 +1,6 @@
 #include "prps/io/output_files.hpp"
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -70,15 +71,12 @@ std::string history_csv(const sim::TimeHistory& history) {
   return out;
 }
 
-nlohmann::json q_json(const system::QVec& q) {
+nlohmann::json named_values(const std::vector<sim::Column>& columns, std::size_t first,
+                            const sim::StateVector& values) {
   nlohmann::json j = nlohmann::json::object();
-  for (int i = 0; i < system::kNq; ++i) j[std::string(system::kQNames[i])] = q[i];
-  return j;
-}
-
-nlohmann::json u_json(const system::UVec& u) {
-  nlohmann::json j = nlohmann::json::object();
-  for (int i = 0; i < system::kNu; ++i) j[std::string(system::kUNames[i])] = u[i];
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    j[columns[first + static_cast<std::size_t>(i)].name] = values[i];
+  }
   return j;
 }
 
@@ -88,9 +86,11 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   s["scenario"] = {{"name", scenario.name}, {"file", scenario.source}};
   s["status"] = sim::to_string(result.status);
   s["message"] = result.message;
+  // The history's first columns are t, q and u, named for the model's layout.
+  const auto& columns = result.history.columns();
   s["final"] = {{"t_s", result.t_final_s},
-                {"q", q_json(result.q_final)},
-                {"u", u_json(result.u_final)},
+                {"q", named_values(columns, 1, result.q_final)},
+                {"u", named_values(columns, 1 + result.q_final.size(), result.u_final)},
                 {"units", "SI: rad, rad/s, m, m/s"}};
   // Extrema of every recorded column, in the CSV's units, with the times they occur.
   nlohmann::json extrema = nlohmann::json::object();
@@ -116,19 +116,36 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   if (include_wall_time) stats["wall_time_s"] = result.wall_time_s;
   s["statistics"] = stats;
   nlohmann::json events = nlohmann::json::array();
-  for (const auto& e : result.events) events.push_back({{"name", e.name}, {"t_s", e.t_s}});
-  s["events"] = events;
-  // Stage times by name (the first occurrence), null when the stage was not reached.
-  nlohmann::json times = nlohmann::json::object();
-  for (const char* name :
-       {"line_stretch", "reefed_inflation_end", "reef_cut", "full_open", "ground", "separation"}) {
-    times[fmt::format("{}_s", name)] = nullptr;
-  }
   for (const auto& e : result.events) {
-    nlohmann::json& slot = times[fmt::format("{}_s", e.name)];
-    if (slot.is_null()) slot = e.t_s;
+    nlohmann::json ev = {{"name", e.name}, {"kind", sim::to_string(e.kind)}, {"t_s", e.t_s}};
+    if (e.leg >= 0) ev["canopy"] = scenario.params.legs[static_cast<std::size_t>(e.leg)].name;
+    events.push_back(ev);
   }
-  s["event_times"] = times;
+  s["events"] = events;
+  // Stage times by kind (the first occurrence), null when the stage was not reached: for the
+  // system, where a canopy's stage counts as the system's first, and for each canopy.
+  const std::array<sim::EventKind, 6> kinds{
+      sim::EventKind::kLineStretch, sim::EventKind::kReefedInflationEnd,
+      sim::EventKind::kReefCut,     sim::EventKind::kFullOpen,
+      sim::EventKind::kGround,      sim::EventKind::kSeparation};
+  const auto event_times = [&](int leg) {
+    nlohmann::json times = nlohmann::json::object();
+    for (sim::EventKind kind : kinds) {
+      if (leg >= 0 && (kind == sim::EventKind::kGround || kind == sim::EventKind::kSeparation)) {
+        continue;
+      }
+      nlohmann::json& slot = times[fmt::format("{}_s", sim::to_string(kind))];
+      slot = nullptr;
+      for (const auto& e : result.events) {
+        if (e.kind == kind && (leg < 0 || e.leg == leg)) {
+          slot = e.t_s;
+          break;
+        }
+      }
+    }
+    return times;
+  };
+  s["event_times"] = event_times(-1);
   const sim::RunMetrics& m = result.metrics;
   const bool landed = result.status == sim::RunStatus::kGround;
   s["metrics"] = {
@@ -156,6 +173,33 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
                                             {"north_m", m.final_north_m}}
                            : nlohmann::json(nullptr)},
       {"note", "peaks over every accepted integrator step and output row"}};
+  if (scenario.params.attachment == system::AttachmentForm::kConfluence) {
+    s["metrics"]["peak_confluence_tension_N"] = m.peak_confluence_tension_N;
+    s["metrics"]["t_peak_confluence_tension_s"] = m.t_peak_confluence_tension_s;
+  }
+  // The system's layout and every canopy's own peaks and stage times; `suffix` is what the
+  // canopy's history columns carry ("" for the one-canopy form).
+  const std::size_t n = scenario.params.legs.size();
+  const bool one_canopy = n == 1 && scenario.params.attachment == system::AttachmentForm::kPayload;
+  s["layout"] = {
+      {"canopies", n},
+      {"attachment",
+       scenario.params.attachment == system::AttachmentForm::kPayload ? "payload" : "confluence"}};
+  nlohmann::json canopies = nlohmann::json::array();
+  for (std::size_t i = 0; i < n && i < m.canopies.size(); ++i) {
+    const sim::CanopyMetrics& c = m.canopies[i];
+    canopies.push_back({{"name", c.name},
+                        {"suffix", one_canopy ? std::string() : "_" + c.name},
+                        {"peak_riser_tension_N", c.peak_riser_tension_N},
+                        {"t_peak_riser_tension_s", c.t_peak_riser_tension_s},
+                        {"peak_aero_force_N", c.peak_aero_force_N},
+                        {"t_peak_aero_force_s", c.t_peak_aero_force_s},
+                        {"max_swing_deg", c.max_swing_rad * kRadToDeg},
+                        {"max_abs_Lcm_rate_m_per_s", c.max_cg_distance_rate_m_per_s},
+                        {"alpha_limited_rows", c.alpha_limited_rows},
+                        {"event_times", event_times(static_cast<int>(i))}});
+  }
+  s["canopies"] = canopies;
   return s;
 }
 

@@ -27,8 +27,8 @@ std::string history_csv(const sim::TimeHistory& history);
 nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& result,
                            bool include_wall_time = true);
 
-/// Generalized coordinates and speeds as JSON objects keyed by name, SI units.
-nlohmann::json q_json(const system::QVec& q);
-nlohmann::json u_json(const system::UVec& u);
+/// Values as a JSON object keyed by the names of columns[first ..] (a history's q or u part).
+nlohmann::json named_values(const std::vector<sim::Column>& columns, std::size_t first,
+                            const sim::StateVector& values);
 
 }  // namespace prps::io

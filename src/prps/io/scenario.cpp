@@ -1,7 +1,9 @@
 #include "prps/io/scenario.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -12,8 +14,6 @@
 namespace prps::io {
 
 namespace {
-
-using system::kNq;
 
 void read_wind(TableReader t, system::EnvironmentParams& env) {
   if (!t.has("altitude_m") && !t.has("east_m_per_s") && !t.has("north_m_per_s")) {
@@ -99,13 +99,27 @@ models::AeroParams read_aero(TableReader t, const models::AeroCoefficients& tabl
   return a;
 }
 
-void read_payload(TableReader t, system::PrpsParams& params) {
+// The payload; in the one-canopy form it also holds the riser attachment.
+void read_payload(TableReader t, system::PrpsParams& params, bool with_attachment) {
   system::PayloadParams& p = params.payload;
   p.mass_kg = t.number("mass_kg", "kg", Range::positive());
   p.inertia_B1_kg_m2 = t.inertia("inertia_kg_m2");
-  p.r_J1_O1_B1_m = t.vec3("riser_attachment_m", "m");
-  if (t.has("aero"))
-    params.aero.payload = read_aero(t.table("aero"), models::srb_coefficients_table3());
+  if (with_attachment) {
+    params.legs[0].r_J1_O1_B1_m = t.vec3("riser_attachment_m", "m");
+  } else if (t.has("riser_attachment_m")) {
+    t.fail("riser_attachment_m",
+           "with [[canopy]] sections each canopy has its own attachment_m (payload form) or the "
+           "[confluence] riser has one (confluence form)");
+  }
+  if (t.has("aero")) p.aero = read_aero(t.table("aero"), models::srb_coefficients_table3());
+  // Optional extent (a box in B1 from the CG): every attachment must lie inside it.
+  if (t.has("extent_min_m") || t.has("extent_max_m")) {
+    p.extent_min_B1_m = t.vec3("extent_min_m", "m");
+    p.extent_max_B1_m = t.vec3("extent_max_m", "m");
+    if (!(p.extent_min_B1_m->array() < p.extent_max_B1_m->array()).all()) {
+      t.fail("extent_max_m", "expected every component above extent_min_m's");
+    }
+  }
   t.finish();
 }
 
@@ -171,16 +185,19 @@ void read_inflation(TableReader t, system::ParachuteParams& p) {
   t.finish();
 }
 
-void read_parachute(TableReader t, system::PrpsParams& params) {
-  system::ParachuteParams& p = params.parachute;
-  if (t.has("canopy")) {
+// A canopy's mass model (the `canopy_table` sub-table: [parachute.canopy], or geometry in a
+// [[canopy]] section) or constant mass properties, its inflation and aerodynamics.
+void read_parachute(TableReader& t, std::string_view canopy_table, system::ParachuteParams& p) {
+  if (t.has(canopy_table)) {
     // Variable mass properties from the canopy model: the constant inputs do not apply.
-    for (const char* key : {"mass_kg", "apparent_mass_kg", "inertia_kg_m2", "cg_distance_m"}) {
+    for (const char* key : {"mass_kg", "apparent_mass_kg", "inertia_kg_m2", "cg_distance_m",
+                            "reference_point_distance_m"}) {
       if (t.has(key)) {
-        t.fail(key, "not allowed with [parachute.canopy]: the canopy model computes it");
+        t.fail(key, fmt::format("not allowed with [{}.{}]: the canopy model computes it", t.path(),
+                                canopy_table));
       }
     }
-    read_canopy(t.table("canopy"), p);
+    read_canopy(t.table(canopy_table), p);
   } else {
     p.mass_kg = t.number("mass_kg", "kg", Range::positive());
     p.apparent_mass_kg = t.number_or("apparent_mass_kg", 0.0, "kg", Range::non_negative());
@@ -189,13 +206,11 @@ void read_parachute(TableReader t, system::PrpsParams& params) {
   }
   if (t.has("inflation")) read_inflation(t.table("inflation"), p);
   if (t.has("aero")) {
-    params.aero.parachute = read_aero(t.table("aero"), models::parachute_coefficients_table3());
+    p.aero = read_aero(t.table("aero"), models::parachute_coefficients_table3());
     if (!p.canopy) {
-      params.aero.parachute_reference_distance_m =
-          t.number("reference_point_distance_m", "m", Range::non_negative());
+      p.reference_distance_m = t.number("reference_point_distance_m", "m", Range::non_negative());
     }
   }
-  t.finish();
 }
 
 // Options of the aerodynamic models of both bodies (MODEL.md section 4).
@@ -222,58 +237,70 @@ void read_wake(TableReader t, system::AeroOptions& a) {
 }
 
 // Deployment from the payload (MODEL.md section 4): sets the initial riser length and pay-out
-// speed (the ejection speed along the initial riser axis X_B2).
-void read_deployment(TableReader t, system::PrpsParams& params, system::QVec& q, system::UVec& u) {
-  system::DeploymentParams& d = params.deployment;
+// speed (the ejection speed along the initial riser axis X_B2) at extension index `ext`.
+void read_deployment(TableReader t, system::LegParams& leg, int ext, sim::StateVector& q,
+                     sim::StateVector& u) {
+  system::DeploymentParams& d = leg.deployment;
   d.enabled = t.boolean_or("enabled", false);
   if (!d.enabled) {
     t.finish();
     return;
   }
-  const double l0 = params.riser.unstretched_length_m;
-  q[system::kLRiser] = t.number("initial_riser_length_m", "m", {0.0, l0, false, false});
-  u[system::kLRiser] = t.number("ejection_speed_m_per_s", "m/s", Range::positive());
-  d.mass_per_length_kg_per_m = t.number_or("mass_per_length_kg_per_m", params.riser.mass_kg / l0,
+  const double l0 = leg.riser.unstretched_length_m;
+  q[ext] = t.number("initial_riser_length_m", "m", {0.0, l0, false, false});
+  u[ext] = t.number("ejection_speed_m_per_s", "m/s", Range::positive());
+  d.mass_per_length_kg_per_m = t.number_or("mass_per_length_kg_per_m", leg.riser.mass_kg / l0,
                                            "kg/m", Range::non_negative());
-  if (params.riser.law == models::RiserLaw::kRigid) {
+  if (leg.riser.law == models::RiserLaw::kRigid) {
     t.fail("enabled", "deployment needs an elastic riser (riser.law != \"rigid\")");
   }
   t.finish();
 }
 
-// Initial state: angles in degrees and rates in deg/s at the boundary, SI inside.
-void read_initial(TableReader t, const models::RiserParams& riser, system::QVec& q,
-                  system::UVec& u) {
+// Initial values of the coordinates and speeds named by `entries` (a paper index, state_layout.hpp,
+// for the key names; the layout index it sets): angles in degrees and rates in deg/s at the
+// boundary, SI inside. `l0` is the default riser length.
+struct InitialEntry {
+  int paper_index;
+  int index;
+  double l0 = 0.0;
+};
+void read_initial_entries(TableReader& t, const std::vector<InitialEntry>& entries,
+                          sim::StateVector& q, sim::StateVector& u) {
   const Range angle = Range::closed(-360.0, 360.0);
-  for (int i = 0; i < kNq; ++i) {
+  for (const InitialEntry& e : entries) {
+    const int i = e.paper_index;
     const std::string_view name = system::kQNames[i];
+    const std::string_view rate = system::kUNames[i];
     if (system::is_angle(i)) {
-      q[i] = kDegToRad * t.number_or(fmt::format("{}_deg", name), 0.0, "deg", angle);
-    } else if (i == system::kLRiser) {
-      q[i] = t.number_or("L_riser_m", riser.unstretched_length_m, "m", Range::positive());
+      q[e.index] = kDegToRad * t.number_or(fmt::format("{}_deg", name), 0.0, "deg", angle);
+      u[e.index] = kDegToRad * t.number_or(fmt::format("{}_deg_per_s", rate), 0.0, "deg/s");
+      continue;
+    }
+    if (i == system::kLRiser) {
+      q[e.index] = t.number_or("L_riser_m", e.l0, "m", Range::positive());
     } else if (i == system::kX0) {
-      q[i] = t.number("x0_m", "m");
+      q[e.index] = t.number("x0_m", "m");
     } else {
-      q[i] = t.number_or(fmt::format("{}_m", name), 0.0, "m");
+      q[e.index] = t.number_or(fmt::format("{}_m", name), 0.0, "m");
     }
+    u[e.index] = t.number_or(fmt::format("{}_m_per_s", rate), 0.0, "m/s");
   }
-  for (int i = 0; i < system::kNu; ++i) {
-    const std::string_view name = system::kUNames[i];
-    if (system::is_angle(i)) {
-      u[i] = kDegToRad * t.number_or(fmt::format("{}_deg_per_s", name), 0.0, "deg/s");
-    } else {
-      u[i] = t.number_or(fmt::format("{}_m_per_s", name), 0.0, "m/s");
-    }
+}
+
+// A rigid riser cannot start lengthening (its L is held).
+void check_rigid_start(TableReader& t, const models::RiserParams& riser, double l_dot) {
+  if (riser.law == models::RiserLaw::kRigid && l_dot != 0.0) {
+    t.fail("L_riser_dot_m_per_s",
+           "a rigid riser (riser.law = \"rigid\") cannot start lengthening; expected 0");
   }
-  if (std::abs(std::cos(q[system::kPsiPay])) < 1e-3) {
+}
+
+// The payload's initial attitude must not start at its Euler singularity.
+void check_payload_attitude(TableReader& t, double psi_pay_rad) {
+  if (std::abs(std::cos(psi_pay_rad)) < 1e-3) {
     t.fail("psi_pay_deg", "the payload yaw must not start at +-90 deg (Euler singularity)");
   }
-  if (riser.law == models::RiserLaw::kRigid && u[system::kLRiser] != 0.0) {
-    t.fail("L_riser_dot_m_per_s",
-           "a rigid riser (riser.law = \"rigid\") cannot start lengthening; "
-           "expected 0");
-  }
-  t.finish();
 }
 
 void read_integrator(TableReader t, sim::IntegratorSettings& s) {
@@ -312,6 +339,170 @@ void read_run(TableReader t, sim::RunSettings& r, const sim::IntegratorSettings&
 
 }  // namespace
 
+namespace {
+
+// The paper's one-canopy form: [payload] with the riser attachment, [riser], [parachute],
+// [initial] with every coordinate, optional [deployment].
+void read_one_canopy(TableReader& root, Scenario& sc) {
+  using L = system::PaperLayout;
+  system::LegParams& leg = sc.params.legs[0];
+  read_payload(root.table("payload"), sc.params, true);
+  read_riser(root.table("riser"), leg.riser);
+  {
+    TableReader parachute = root.table("parachute");
+    read_parachute(parachute, "canopy", leg.parachute);
+    parachute.finish();
+  }
+  sc.q0 = sim::StateVector::Zero(L::kNq);
+  sc.u0 = sim::StateVector::Zero(L::kNu);
+  TableReader initial = root.table("initial");
+  std::vector<InitialEntry> entries;
+  for (int i = 0; i < system::kNq; ++i) entries.push_back({i, i, leg.riser.unstretched_length_m});
+  read_initial_entries(initial, entries, sc.q0, sc.u0);
+  check_payload_attitude(initial, sc.q0[system::kPsiPay]);
+  check_rigid_start(initial, leg.riser, sc.u0[system::kLRiser]);
+  if (root.has("deployment")) {
+    read_deployment(root.table("deployment"), leg, L::riser_extension(0), sc.q0, sc.u0);
+    for (const char* key : {"L_riser_m", "L_riser_dot_m_per_s"}) {
+      if (leg.deployment.enabled && initial.has(key)) {
+        initial.fail(key, "set by [deployment] (initial_riser_length_m, ejection_speed_m_per_s)");
+      }
+    }
+  }
+  initial.finish();
+}
+
+// A canopy name: a non-empty identifier (it names columns and keys), not a reserved word.
+std::string read_canopy_name(TableReader& t) {
+  const std::string name = t.string_or("name", "");
+  const bool ok =
+      !name.empty() && name.size() <= 32 && std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+      });
+  if (!ok) {
+    t.fail("name",
+           fmt::format("expected a name of 1 to 32 characters a-z, 0-9 or _, got \"{}\"", name));
+  }
+  if (name == "confluence" || name == "payload" || name == "pay") {
+    t.fail("name", fmt::format("\"{}\" is reserved; choose another canopy name", name));
+  }
+  return name;
+}
+
+// An attachment point on B1 inside the payload's extent, when the payload has one.
+Vec3 read_attachment(TableReader& t, const system::PayloadParams& payload) {
+  const Vec3 r = t.vec3("attachment_m", "m");
+  if (payload.extent_min_B1_m && !((r.array() >= payload.extent_min_B1_m->array()).all() &&
+                                   (r.array() <= payload.extent_max_B1_m->array()).all())) {
+    t.fail("attachment_m",
+           fmt::format("the point ({}, {}, {}) m lies outside the payload's extent [payload] "
+                       "extent_min_m .. extent_max_m",
+                       r.x(), r.y(), r.z()));
+  }
+  return r;
+}
+
+// The cluster form: [payload], optional [system] attachment and [confluence], [[canopy]]
+// sections (each with its riser, mass model, inflation, aerodynamics, initial state and
+// deployment), [initial] with the payload's state.
+void read_cluster(TableReader& root, Scenario& sc) {
+  system::PrpsParams& p = sc.params;
+  {
+    TableReader t = root.table_or_empty("system");
+    p.attachment = t.enum_or("attachment", system::AttachmentForm::kPayload,
+                             {{"payload", system::AttachmentForm::kPayload},
+                              {"confluence", system::AttachmentForm::kConfluence}});
+    t.finish();
+  }
+  const bool confluence = p.attachment == system::AttachmentForm::kConfluence;
+  read_payload(root.table("payload"), p, false);
+  std::vector<TableReader> canopies =
+      root.tables("canopy", 1, static_cast<std::size_t>(system::kMaxCanopies));
+  p.legs.assign(canopies.size(), system::LegParams{});
+  const system::LayoutId id{static_cast<int>(canopies.size()), p.attachment};
+  system::dispatch_layout(id, [&](auto layout) {
+    using L = decltype(layout);
+    sc.q0 = sim::StateVector::Zero(L::kNq);
+    sc.u0 = sim::StateVector::Zero(L::kNu);
+    {
+      TableReader initial = root.table("initial");
+      std::vector<InitialEntry> entries;
+      for (int i = 0; i < 3; ++i) {
+        entries.push_back({system::kThetaPay + i, L::kPayloadRotation + i});
+        entries.push_back({system::kX0 + i, L::kTranslation + i});
+      }
+      read_initial_entries(initial, entries, sc.q0, sc.u0);
+      check_payload_attitude(initial, sc.q0[L::kPayloadRotation + 1]);
+      initial.finish();
+    }
+    if constexpr (L::kConfluence) {
+      TableReader c = root.table("confluence");
+      p.confluence.r_J1_O1_B1_m = read_attachment(c, p.payload);
+      read_riser(c.table("riser"), p.confluence.riser);
+      TableReader initial = c.table_or_empty("initial");
+      const double l0 = p.confluence.riser.unstretched_length_m;
+      read_initial_entries(initial,
+                           {{system::kThetaRiser, L::kConfluenceRotation},
+                            {system::kPsiRiser, L::kConfluenceRotation + 1},
+                            {system::kLRiser, L::kConfluenceExtension, l0}},
+                           sc.q0, sc.u0);
+      check_rigid_start(initial, p.confluence.riser, sc.u0[L::kConfluenceExtension]);
+      initial.finish();
+      c.finish();
+    } else if (root.has("confluence")) {
+      root.fail("confluence", "only with [system] attachment = \"confluence\"");
+    }
+    std::set<std::string> names;
+    for (int i = 0; i < L::kCanopies; ++i) {
+      TableReader& t = canopies[i];
+      system::LegParams& leg = p.legs[i];
+      leg.name = read_canopy_name(t);
+      if (!names.insert(leg.name).second) {
+        t.fail("name", fmt::format("canopy name \"{}\" is used by an earlier [[canopy]]; names "
+                                   "must be unique",
+                                   leg.name));
+      }
+      if (confluence) {
+        if (t.has("attachment_m")) {
+          t.fail("attachment_m",
+                 "the legs of the confluence form start at the confluence point; set the "
+                 "attachment of [confluence] instead");
+        }
+      } else {
+        leg.r_J1_O1_B1_m = read_attachment(t, p.payload);
+      }
+      read_riser(t.table("riser"), leg.riser);
+      read_parachute(t, "geometry", leg.parachute);
+      const int ext = L::riser_extension(i);
+      TableReader initial = t.table_or_empty("initial");
+      std::vector<InitialEntry> entries{{system::kLRiser, ext, leg.riser.unstretched_length_m}};
+      for (int a = 0; a < 2; ++a)
+        entries.push_back({system::kThetaRiser + a, L::riser_rotation(i) + a});
+      for (int a = 0; a < 3; ++a)
+        entries.push_back({system::kThetaPar + a, L::canopy_rotation(i) + a});
+      read_initial_entries(initial, entries, sc.q0, sc.u0);
+      check_rigid_start(initial, leg.riser, sc.u0[ext]);
+      if (t.has("deployment")) {
+        if (confluence) {
+          t.fail("deployment", "deployment from the payload needs the payload attachment form");
+        }
+        read_deployment(t.table("deployment"), leg, ext, sc.q0, sc.u0);
+        for (const char* key : {"L_riser_m", "L_riser_dot_m_per_s"}) {
+          if (leg.deployment.enabled && initial.has(key)) {
+            initial.fail(key,
+                         "set by the canopy's [deployment] (initial_riser_length_m, "
+                         "ejection_speed_m_per_s)");
+          }
+        }
+      }
+      initial.finish();
+      t.finish();
+    }
+  });
+}
+
+}  // namespace
+
 Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   Scenario sc;
   sc.source = name;
@@ -323,21 +514,20 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
     meta.finish();
   }
   read_environment(root.table_or_empty("environment"), sc.params.environment);
-  read_payload(root.table("payload"), sc.params);
-  read_riser(root.table("riser"), sc.params.riser);
-  read_parachute(root.table("parachute"), sc.params);
-  read_aero_options(root.table_or_empty("aero"), sc.params.aero);
-  read_wake(root.table_or_empty("wake"), sc.params.aero);
-  read_initial(root.table("initial"), sc.params.riser, sc.q0, sc.u0);
-  if (root.has("deployment")) {
-    read_deployment(root.table("deployment"), sc.params, sc.q0, sc.u0);
-    TableReader initial = root.table("initial");
-    for (const char* key : {"L_riser_m", "L_riser_dot_m_per_s"}) {
-      if (sc.params.deployment.enabled && initial.has(key)) {
-        initial.fail(key, "set by [deployment] (initial_riser_length_m, ejection_speed_m_per_s)");
+  if (root.has("canopy")) {
+    for (const char* key : {"riser", "parachute", "deployment"}) {
+      if (root.has(key)) {
+        root.fail(key, fmt::format("[{}] is the one-canopy form; with [[canopy]] sections each "
+                                   "canopy has its own",
+                                   key));
       }
     }
+    read_cluster(root, sc);
+  } else {
+    read_one_canopy(root, sc);
   }
+  read_aero_options(root.table_or_empty("aero"), sc.params.aero);
+  read_wake(root.table_or_empty("wake"), sc.params.aero);
   read_integrator(root.table_or_empty("integrator"), sc.integrator);
   read_run(root.table("run"), sc.run, sc.integrator);
   root.finish();

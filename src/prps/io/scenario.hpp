@@ -1,5 +1,6 @@
 #pragma once
-// A scenario: the vehicle (payload, riser, parachute), the environment, the initial state, the
+// A scenario: the vehicle (payload and its legs: one [riser] and [parachute], or [[canopy]]
+// sections for a cluster), the environment, the initial state, the
 // integrator and the run/output settings, read from TOML and validated (docs/scenario.md).
 #include <string>
 
@@ -15,8 +16,8 @@ struct Scenario {
   std::string description;
   std::string source;  // file name (or "<text>") the scenario came from
   system::PrpsParams params;
-  system::QVec q0 = system::QVec::Zero();
-  system::UVec u0 = system::UVec::Zero();
+  sim::StateVector q0;  // initial coordinates and speeds, in the layout's order (state_names)
+  sim::StateVector u0;
   sim::IntegratorSettings integrator;
   sim::RunSettings run;
 };

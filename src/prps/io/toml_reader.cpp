@@ -315,6 +315,29 @@ TableReader TableReader::table_or_empty(std::string_view key) {
   return TableReader(*node->as_table(), key_path(key), file_);
 }
 
+std::vector<TableReader> TableReader::tables(std::string_view key, std::size_t min_size,
+                                             std::size_t max_size) {
+  const toml::node* node = get(key);
+  if (!node) {
+    throw ScenarioError(fmt::format("{}: missing required array of tables [[{}]]{}", file_,
+                                    key_path(key), typo_hint(key)));
+  }
+  const toml::array* arr = node->as_array();
+  if (!arr || !arr->is_array_of_tables()) {
+    fail(key, fmt::format("expected an array of tables ([[{}]] sections), got {}", key,
+                          describe_node(*node)));
+  }
+  if (arr->size() < min_size || arr->size() > max_size) {
+    fail(key, fmt::format("expected {} to {} [[{}]] sections, got {}", min_size, max_size, key,
+                          arr->size()));
+  }
+  std::vector<TableReader> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    out.emplace_back(*arr->get(i)->as_table(), fmt::format("{}[{}]", key_path(key), i), file_);
+  }
+  return out;
+}
+
 void TableReader::finish() const {
   for (auto&& [k, node] : *table_) {
     const std::string_view name = k.str();

@@ -84,6 +84,10 @@ class TableReader {
   /// An optional sub-table; an empty table stands in when absent.
   TableReader table_or_empty(std::string_view key);
 
+  /// A required array of tables ([[key]] sections) with `min_size` to `max_size` elements; each
+  /// reader's path is key[i].
+  std::vector<TableReader> tables(std::string_view key, std::size_t min_size, std::size_t max_size);
+
   /// Rejects every key that was not read.
   void finish() const;
 

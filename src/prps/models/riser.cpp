@@ -19,6 +19,13 @@ double riser_tension_N(const RiserParams& p, double length_m, double length_rate
   return 0.0;
 }
 
+double riser_strain_energy_J(const RiserParams& p, double length_m) {
+  const double stretch = length_m - p.unstretched_length_m;
+  const bool loaded =
+      p.law == RiserLaw::kLinearTwoWay || (p.law == RiserLaw::kTensionOnly && stretch > 0.0);
+  return loaded ? 0.5 * p.stiffness_N_per_m * stretch * stretch : 0.0;
+}
+
 Mat3 riser_inertia_B2(const RiserParams& p, double length_m) {
   const double i = p.mass_kg * length_m * length_m / 12.0;
   return Vec3(0.0, i, i).asDiagonal();

@@ -25,6 +25,10 @@ struct RiserParams {
 /// with dL = L0 - L; written as a tension it is K (L - L0) + zeta Ldot.
 double riser_tension_N(const RiserParams& p, double length_m, double length_rate_m_per_s);
 
+/// Strain energy of the spring part of Eq. 27 at length L [J]: 1/2 K (L - L0)^2 when the law
+/// loads the riser at that length (never while slack for kTensionOnly; never for kRigid).
+double riser_strain_energy_J(const RiserParams& p, double length_m);
+
 /// Riser inertia about its CG in B2 (Eq. 36): a uniform rod of negligible radius along X_B2.
 Mat3 riser_inertia_B2(const RiserParams& p, double length_m);
 

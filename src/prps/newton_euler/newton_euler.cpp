@@ -98,7 +98,7 @@ void body_equations(const multibody::BodyInertia& in, const multibody::BodyLoad&
 
 void evaluate(const system::PrpsModel& model, double t, const system::QVec& q,
               const system::UVec& u, Workspace& ws) {
-  system::prepare(model, t, q, u, ws.prep);
+  system::prepare<system::PaperLayout>(model, t, q, u, ws.prep);
   solve_prepared(model, q, u, ws);
 }
 
@@ -182,7 +182,7 @@ void solve_prepared(const system::PrpsModel& model, const system::QVec& q, const
   A.block<3, 3>(15, kForceJ2) = C_N_B3.transpose() * math::skew(r_O3_J2_N);
 
   // Riser-length relation (see the header): no work on the ends' sliding, or Lddot = 0 if rigid.
-  const bool rigid = model.params().riser.law == models::RiserLaw::kRigid;
+  const bool rigid = model.leg(0).riser.law == models::RiserLaw::kRigid;
   if (rigid) {
     A.col(kLRiser).setZero();
     A(18, kLRiser) = 1.0;
@@ -205,7 +205,7 @@ void solve_prepared(const system::PrpsModel& model, const system::QVec& q, const
   r.f_J2_N = ws.z.segment<3>(kForceJ2);
   // A rigid riser's tension is its axial reaction: it pulls the payload by -F_J1 and the
   // parachute by F_J2 towards each other (the mean of the two, equal up to the riser's inertia).
-  if (rigid) p.riser_tension_N = -0.5 * x_B2_N.dot(r.f_J1_N + r.f_J2_N);
+  if (rigid) p.riser_tension_N[0] = -0.5 * x_B2_N.dot(r.f_J1_N + r.f_J2_N);
 }
 
 void derivatives(const system::PrpsModel& model, double t, const system::YVec& y,

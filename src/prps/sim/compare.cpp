@@ -47,7 +47,7 @@ TimeHistory reaction_history(const system::PrpsModel& model, const TimeHistory& 
     for (int a = 0; a < 3; ++a) row[j++] = r.f_J2_N[a];
     row[j++] = r.f_J2_N.norm();
     row[j++] = r.f_J2_N.dot(x_B2_N);
-    row[j++] = ws.prep.riser_tension_N;
+    row[j++] = ws.prep.riser_tension_N[0];
     out.append(row.data());
   }
   return out;
@@ -55,8 +55,8 @@ TimeHistory reaction_history(const system::PrpsModel& model, const TimeHistory& 
 
 }  // namespace
 
-Comparison compare_formulations(const system::PrpsModel& model, const system::QVec& q0,
-                                const system::UVec& u0, const IntegratorSettings& integrator,
+Comparison compare_formulations(const system::PrpsModel& model, const StateVector& q0,
+                                const StateVector& u0, const IntegratorSettings& integrator,
                                 const RunSettings& run) {
   Comparison c;
   RunSettings settings = run;

@@ -30,8 +30,8 @@ struct Comparison {
 std::vector<Column> reaction_columns();
 
 /// Runs both formulations with `integrator` and `run` (its formulation field is ignored).
-Comparison compare_formulations(const system::PrpsModel& model, const system::QVec& q0,
-                                const system::UVec& u0, const IntegratorSettings& integrator,
+Comparison compare_formulations(const system::PrpsModel& model, const StateVector& q0,
+                                const StateVector& u0, const IntegratorSettings& integrator,
                                 const RunSettings& run);
 
 /// Largest difference of the named column; throws std::out_of_range when absent.

@@ -10,19 +10,37 @@
 
 namespace prps::sim {
 
+/// What an event means to a run, so the run loop tells events apart by kind (and the canopy they
+/// belong to), never by their names. `kOther` is for tests and tools.
+enum class EventKind {
+  kOther,
+  kGround,
+  kSeparation,
+  kPayloadSingularity,
+  kCanopySingularity,
+  kLineStretch,
+  kReefedInflationEnd,
+  kReefCut,
+  kFullOpen,
+};
+
 /// A scalar event function and what to do when it crosses zero.
 template <int N>
 struct Event {
-  std::string name;
+  std::string name;  ///< for outputs and messages: the kind's name, with its canopy's in clusters
   std::function<double(double t, const Vec<N>& y)> g;
   int direction = 0;     ///< -1: falling (g from > 0 to <= 0), +1: rising, 0: both
   bool terminal = true;  ///< stop the run at the located time, or record it and go on
+  EventKind kind = EventKind::kOther;
+  int leg = -1;  ///< the canopy (leg index) the event belongs to, -1 for the whole system
 };
 
 /// A located event: its name, index in the events vector, time and interpolated state.
 template <int N>
 struct EventHit {
   std::string name;
+  EventKind kind = EventKind::kOther;
+  int leg = -1;
   int index = -1;
   double t = 0.0;
   Vec<N> y;

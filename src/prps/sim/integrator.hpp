@@ -248,7 +248,7 @@ class RunMonitor {
       } else if (j < n_keep) {
         const Pending& p = pending_[static_cast<std::size_t>(order_[static_cast<std::size_t>(j)])];
         const Event<N>& ev = events_[static_cast<std::size_t>(p.index)];
-        result_.events.push_back(EventHit<N>{ev.name, p.index, p.t, p.y});
+        result_.events.push_back(EventHit<N>{ev.name, ev.kind, ev.leg, p.index, p.t, p.y});
         if (ev.terminal) {
           // The terminal event is the stop reason whatever the observer answers
           observe(p.t, p.y);

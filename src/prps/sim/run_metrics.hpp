@@ -1,31 +1,35 @@
 #pragma once
-// What a run reports beyond the state: the model columns of the time history (f_inf, aero loads,
-// angles of attack, parachute mass properties, air), the stage events of the opening sequence,
-// and the summary metrics (peaks, swings, touchdown) accumulated over the steps and output rows.
+// What a run reports beyond the state: the events of each canopy's opening sequence and the
+// summary metrics (peaks, swings, touchdown), per canopy and for the system, accumulated over the
+// steps and output rows.
+#include <algorithm>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "prps/sim/events.hpp"
-#include "prps/sim/time_history.hpp"
+#include "prps/sim/history_columns.hpp"
 #include "prps/system/prps_model.hpp"
 
 namespace prps::sim {
 
 struct RunSettings;
 
-/// Model columns appended to every history (SI units).
-void append_model_columns(std::vector<Column>& columns);
+/// Peaks and extremes of one canopy and its riser.
+struct CanopyMetrics {
+  std::string name;
+  double peak_riser_tension_N = 0.0;
+  double t_peak_riser_tension_s = 0.0;
+  double peak_aero_force_N = 0.0;  // opening shock
+  double t_peak_aero_force_s = 0.0;
+  double max_swing_rad = 0.0;                 // angle of X_B3 from the vertical X_N
+  double max_cg_distance_rate_m_per_s = 0.0;  // max |Lcm_dot| (neglected in the kinematics)
+  long alpha_limited_rows = 0;                // rows above the alpha limit
+};
 
-/// Writes the model columns of one row from a state evaluated into `ws`; returns the count.
-std::size_t fill_model_columns(const system::PrpsModel& model, const system::YVec& y,
-                               const system::Workspace& ws, double* out);
-
-/// Events of the opening sequence and the run end: line stretch (L reaching L0 while paying out),
-/// end of reefed inflation, reef cut, full open (from the Eq. 33 schedule) and separation.
-std::vector<Event<system::kNy>> model_events(const system::PrpsModel& model, const RunSettings& run,
-                                             const system::YVec& y0);
-
-/// Peaks and extremes over every accepted step and output row (MODEL.md and issue 3 item 4).
+/// Peaks and extremes over every accepted step and output row (MODEL.md and issue 3 item 4). The
+/// system-level riser and canopy values are the largest over the canopies (for one canopy, its
+/// own).
 struct RunMetrics {
   double peak_riser_tension_N = 0.0;
   double t_peak_riser_tension_s = 0.0;
@@ -38,21 +42,122 @@ struct RunMetrics {
   double max_payload_swing_rad = 0.0;            // angle of X_B1 from the vertical X_N
   double max_parachute_swing_rad = 0.0;          // angle of X_B3 from the vertical X_N
   double max_cg_distance_rate_m_per_s = 0.0;     // max |Lcm_dot| (neglected in the kinematics)
-  std::array<long, 2> alpha_limited_rows{0, 0};  // payload, parachute: rows above the alpha limit
+  std::array<long, 2> alpha_limited_rows{0, 0};  // payload, canopies: rows above the alpha limit
+  double peak_confluence_tension_N = 0.0;        // confluence form
+  double t_peak_confluence_tension_s = 0.0;
+  std::vector<CanopyMetrics> canopies;
   long rows = 0;
   Vec3 final_velocity_N = Vec3::Zero();  // payload CG at the last row (touchdown if ground)
   Vec3 final_position_N = Vec3::Zero();
   double final_east_m = 0.0, final_north_m = 0.0;  // landing point from the launch point
 };
 
+namespace detail {
+
+inline void peak(double t, double value, double& best, double& t_best) {
+  if (value > best) {
+    best = value;
+    t_best = t;
+  }
+}
+
+}  // namespace detail
+
 /// Updates the peaks and extremes with one evaluated state (every accepted integrator step and
 /// every output row, so that the peaks do not depend on the output interval).
-void accumulate_peaks(const system::PrpsModel& model, double t, const system::Workspace& ws,
-                      RunMetrics& m);
+template <class L>
+void accumulate_peaks(const system::PrpsModel& model, double t, const system::WorkspaceOf<L>& ws,
+                      RunMetrics& m) {
+  using detail::peak;
+  const double g = model.params().environment.gravity_m_per_s2;
+  if (m.canopies.size() != static_cast<std::size_t>(L::kCanopies)) {
+    m.canopies.resize(L::kCanopies);
+    for (int i = 0; i < L::kCanopies; ++i) m.canopies[i].name = model.leg(i).name;
+  }
+  for (int i = 0; i < L::kCanopies; ++i) {
+    CanopyMetrics& c = m.canopies[i];
+    const system::CanopyInputs& in = ws.inputs.canopies[i];
+    const double tension = ws.riser_tension_N[i], aero = in.aero_force_N.norm();
+    const double swing = swing_angle(ws.kin[L::canopy_body(i)].C_N_B);
+    peak(t, tension, c.peak_riser_tension_N, c.t_peak_riser_tension_s);
+    peak(t, aero, c.peak_aero_force_N, c.t_peak_aero_force_s);
+    c.max_swing_rad = std::max(c.max_swing_rad, swing);
+    c.max_cg_distance_rate_m_per_s =
+        std::max(c.max_cg_distance_rate_m_per_s, std::abs(in.cg_distance_rate_m_per_s));
+    peak(t, tension, m.peak_riser_tension_N, m.t_peak_riser_tension_s);
+    peak(t, aero, m.peak_parachute_aero_force_N, m.t_peak_parachute_aero_force_s);
+    m.max_parachute_swing_rad = std::max(m.max_parachute_swing_rad, swing);
+    m.max_cg_distance_rate_m_per_s =
+        std::max(m.max_cg_distance_rate_m_per_s, c.max_cg_distance_rate_m_per_s);
+  }
+  if constexpr (L::kConfluence) {
+    peak(t, ws.confluence_tension_N, m.peak_confluence_tension_N, m.t_peak_confluence_tension_s);
+  }
+  if (g > 0.0) {
+    const Vec3 a_O1_N = ws.udot.template segment<3>(L::kTranslation);
+    peak(t, a_O1_N.norm() / g, m.peak_payload_acceleration_g, m.t_peak_payload_acceleration_s);
+    peak(t, (a_O1_N + Vec3(g, 0, 0)).norm() / g, m.peak_payload_load_factor_g,
+         m.t_peak_payload_load_factor_s);
+  }
+  m.max_payload_swing_rad =
+      std::max(m.max_payload_swing_rad, swing_angle(ws.kin[L::kPayloadBody].C_N_B));
+}
 
 /// Updates the metrics with one output row whose state was evaluated into `ws`: the peaks, the
 /// row counts and the final state.
-void accumulate_metrics(const system::PrpsModel& model, double t, const system::YVec& y,
-                        const system::Workspace& ws, RunMetrics& m);
+template <class L>
+void accumulate_metrics(const system::PrpsModel& model, double t, const Vec<L::kNy>& y,
+                        const system::WorkspaceOf<L>& ws, RunMetrics& m) {
+  accumulate_peaks<L>(model, t, ws, m);
+  if (ws.inputs.aero_payload.alpha_limited) ++m.alpha_limited_rows[0];
+  bool any_canopy_limited = false;
+  for (int i = 0; i < L::kCanopies; ++i) {
+    if (!ws.inputs.canopies[i].aero.alpha_limited) continue;
+    ++m.canopies[i].alpha_limited_rows;
+    any_canopy_limited = true;
+  }
+  if (any_canopy_limited) ++m.alpha_limited_rows[1];
+  ++m.rows;
+  m.final_velocity_N = y.template segment<3>(L::kNq + L::kTranslation);
+  m.final_position_N = y.template segment<3>(L::kTranslation);
+  const auto en = east_north(m.final_position_N, model.params().environment.launch_azimuth_rad);
+  m.final_east_m = en[0];
+  m.final_north_m = en[1];
+}
+
+/// The name of an event kind in outputs ("line_stretch", "ground", ...).
+const char* to_string(EventKind kind);
+
+/// Events of each canopy's opening sequence: line stretch (L reaching L0 while paying out), end
+/// of reefed inflation, reef cut and full open (from its Eq. 33 schedule), named with the
+/// canopy's suffix ("reef_cut_main2").
+template <class L>
+std::vector<Event<L::kNy>> model_events(const system::PrpsModel& model, const Vec<L::kNy>& y0) {
+  using Y = Vec<L::kNy>;
+  std::vector<Event<L::kNy>> events;
+  for (int i = 0; i < L::kCanopies; ++i) {
+    const std::string suffix = system::canopy_suffix(model, i);
+    const int ext = L::riser_extension(i);
+    const double l0 = model.leg(i).riser.unstretched_length_m;
+    if (y0[ext] < l0) {
+      events.push_back({std::string(to_string(EventKind::kLineStretch)) + suffix,
+                        [l0, ext](double, const Y& y) { return y[ext] - l0; }, +1, false,
+                        EventKind::kLineStretch, i});
+    }
+    if (!model.inflation(i)) continue;
+    const models::InflationBoundaries& b = model.inflation(i)->boundaries();
+    const std::array<std::pair<EventKind, double>, 3> stages{
+        {{EventKind::kReefedInflationEnd, b.reefed_s},
+         {EventKind::kReefCut, b.reef_cut_s},
+         {EventKind::kFullOpen, b.full_open_s}}};
+    for (const auto& [kind, time] : stages) {
+      if (time <= 0.0) continue;
+      const double t_b = time;
+      events.push_back({std::string(to_string(kind)) + suffix,
+                        [t_b](double t, const Y&) { return t - t_b; }, +1, false, kind, i});
+    }
+  }
+  return events;
+}
 
 }  // namespace prps::sim

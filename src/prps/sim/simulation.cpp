@@ -14,25 +14,24 @@ namespace prps::sim {
 namespace {
 
 // Terminal events at the singularity bands of the Euler angles (see simulate): the payload's
-// Y-Z-X attitude at psi_pay = +-90 deg (Eq. 4) and the parachute's Y-X-Z joint at phi_par = +-90
+// Y-Z-X attitude at psi_pay = +-90 deg (Eq. 4) and each canopy's Y-X-Z joint at phi_par = +-90
 // deg (Eq. 6, where Gamma_3 of Eq. 10 loses rank and the mass matrix becomes singular).
-constexpr std::string_view kSingularityEvent = "payload_attitude_singularity";
-constexpr std::string_view kParachuteSingularityEvent = "parachute_joint_singularity";
 constexpr double kSingularityCos = 1e-3;  // |cos| below this: within 0.057 deg of 90 deg
 
-// The inflation stage at time t, for failure messages ("fully open" without a schedule).
+// The inflation stage of each canopy at time t, for failure messages ("fully open" without a
+// schedule).
 std::string stage_at(const system::PrpsModel& model, double t) {
-  if (!model.inflation()) return "fully open";
-  return models::to_string(model.inflation()->evaluate(t).stage);
+  std::string out;
+  for (int i = 0; i < model.canopies(); ++i) {
+    if (!out.empty()) out += ", ";
+    if (model.canopies() > 1) out += model.leg(i).name + ": ";
+    out += model.inflation(i) ? models::to_string(model.inflation(i)->evaluate(t).stage)
+                              : "fully open";
+  }
+  return out;
 }
 
 }  // namespace
-
-using system::kNb;
-using system::kNq;
-using system::kNu;
-using system::kNy;
-using system::YVec;
 
 const char* to_string(RunStatus status) {
   switch (status) {
@@ -62,123 +61,136 @@ const char* to_string(Formulation formulation) {
   return "unknown";
 }
 
-std::vector<Column> history_columns() {
-  std::vector<Column> c;
-  c.push_back({"t", "s"});
-  for (int i = 0; i < kNq; ++i)
-    c.push_back({std::string(system::kQNames[i]), std::string(system::kQUnits[i])});
-  for (int i = 0; i < kNu; ++i)
-    c.push_back({std::string(system::kUNames[i]), std::string(system::kUUnits[i])});
-  // Positions in N of the CGs O1, O2, O3 and the joints J1, J2 (Eq. 15).
-  for (const char* point : {"O1", "O2", "O3", "J1", "J2"}) {
-    for (const char* axis : {"x", "y", "z"})
-      c.push_back({fmt::format("r_N{}_N_{}", point, axis), "m"});
+const char* to_string(EventKind kind) {
+  switch (kind) {
+    case EventKind::kOther:
+      return "event";
+    case EventKind::kGround:
+      return "ground";
+    case EventKind::kSeparation:
+      return "separation";
+    case EventKind::kPayloadSingularity:
+      return "payload_attitude_singularity";
+    case EventKind::kCanopySingularity:
+      return "parachute_joint_singularity";
+    case EventKind::kLineStretch:
+      return "line_stretch";
+    case EventKind::kReefedInflationEnd:
+      return "reefed_inflation_end";
+    case EventKind::kReefCut:
+      return "reef_cut";
+    case EventKind::kFullOpen:
+      return "full_open";
   }
-  c.push_back({"riser_length", "m"});
-  c.push_back({"riser_tension", "N"});
-  c.push_back({"pitch_pay", "rad"});
-  c.push_back({"yaw_pay", "rad"});
-  c.push_back({"pitch_par", "rad"});
-  c.push_back({"yaw_par", "rad"});
-  c.push_back({"energy_kinetic", "J"});
-  c.push_back({"energy_potential", "J"});
-  append_model_columns(c);
-  return c;
+  return "event";
+}
+
+std::vector<Column> history_columns(const system::PrpsModel& model) {
+  return system::dispatch_layout(
+      model.layout(), [&](auto layout) { return history_columns_of<decltype(layout)>(model); });
 }
 
 namespace {
 
-// One history row from a state whose equations of motion were just evaluated into ws, with its
-// energy as the formulation computes it.
-void fill_row(const system::PrpsModel& model, double t, const YVec& y, const system::Workspace& ws,
-              const system::Energy& e, std::vector<double>& row) {
-  std::size_t i = 0;
-  row[i++] = t;
-  for (int k = 0; k < kNy; ++k) row[i++] = y[k];
-  const std::array<Vec3, 5> points{ws.kin[system::kPayload].cg.r_N, ws.kin[system::kRiser].cg.r_N,
-                                   ws.kin[system::kParachute].cg.r_N,
-                                   ws.kin[system::kRiser].origin.r_N,
-                                   ws.kin[system::kParachute].origin.r_N};
-  for (const Vec3& p : points) {
-    for (int a = 0; a < 3; ++a) row[i++] = p[a];
-  }
-  row[i++] = y[system::kLRiser];
-  row[i++] = ws.riser_tension_N;
-  const auto pay = system::inertial_pitch_yaw(ws.kin[system::kPayload].C_N_B);
-  const auto par = system::inertial_pitch_yaw(ws.kin[system::kParachute].C_N_B);
-  row[i++] = pay.pitch_rad;
-  row[i++] = pay.yaw_rad;
-  row[i++] = par.pitch_rad;
-  row[i++] = par.yaw_rad;
-  row[i++] = e.kinetic_J;
-  row[i++] = e.gravity_J + e.strain_J;
-  fill_model_columns(model, y, ws, row.data() + i);
-}
-
 // The equations of motion of a run, one type per formulation so the run loop is compiled for each
 // without a runtime switch in the right side: rhs for the integrator stages, output for a row.
+template <class L>
 struct KaneEom {
-  system::Workspace ws;
-  void rhs(const system::PrpsModel& m, double t, const YVec& y, YVec& dydt) {
-    system::derivatives(m, t, y, dydt, ws);
+  using Y = Vec<L::kNy>;
+  system::WorkspaceOf<L> ws;
+  void rhs(const system::PrpsModel& m, double t, const Y& y, Y& dydt) {
+    system::derivatives<L>(m, t, y, dydt, ws);
   }
-  const system::Workspace& output(const system::PrpsModel& m, double t, const YVec& y) {
-    system::evaluate(m, t, y.head<kNq>(), y.tail<kNu>(), ws);
+  const system::WorkspaceOf<L>& output(const system::PrpsModel& m, double t, const Y& y) {
+    system::evaluate<L>(m, t, y.template head<L::kNq>(), y.template tail<L::kNu>(), ws);
     return ws;
   }
-  system::Energy energy(const system::PrpsModel& m, const YVec& y) const {
-    return system::energy(m, y.tail<kNu>(), ws);
+  system::Energy energy(const system::PrpsModel& m, const Y& y) const {
+    return system::energy<L>(m, y.template tail<L::kNu>(), ws);
   }
-  const system::Workspace& last() const { return ws; }
+  const system::WorkspaceOf<L>& last() const { return ws; }
 };
 
 struct NewtonEulerEom {
+  using Y = system::YVec;
   newton_euler::Workspace ws;
-  void rhs(const system::PrpsModel& m, double t, const YVec& y, YVec& dydt) {
+  void rhs(const system::PrpsModel& m, double t, const Y& y, Y& dydt) {
     newton_euler::derivatives(m, t, y, dydt, ws);
   }
-  const system::Workspace& output(const system::PrpsModel& m, double t, const YVec& y) {
-    newton_euler::evaluate(m, t, y.head<kNq>(), y.tail<kNu>(), ws);
+  const system::Workspace& output(const system::PrpsModel& m, double t, const Y& y) {
+    newton_euler::evaluate(m, t, y.head<system::kNq>(), y.tail<system::kNu>(), ws);
     return ws.prep;
   }
   // The potential parts from the shared workspace, the kinetic energy from the body velocities
   // (this path assembles no Kane mass matrix).
-  system::Energy energy(const system::PrpsModel& m, const YVec& y) const {
-    system::Energy e = system::energy(m, y.tail<kNu>(), ws.prep);
+  system::Energy energy(const system::PrpsModel& m, const Y& y) const {
+    system::Energy e = system::energy<system::PaperLayout>(m, y.tail<system::kNu>(), ws.prep);
     e.kinetic_J = newton_euler::kinetic_energy_J(ws.prep);
     return e;
   }
   const system::Workspace& last() const { return ws.prep; }
 };
 
-template <class Eom>
-RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
-                        const system::UVec& u0, const IntegratorSettings& integrator,
+// The status and message of a run that a terminal event ended.
+template <int NY>
+void terminal_event_status(const IntegrationResult<NY>& r, int q_psi_pay, RunResult& result) {
+  const EventHit<NY>& hit = r.events.back();
+  switch (hit.kind) {
+    case EventKind::kPayloadSingularity:
+      result.status = RunStatus::kSingularity;
+      result.message = fmt::format(
+          "payload attitude singularity at t = {:.6f} s: psi_pay = {:.3f} deg reached the band "
+          "|cos psi_pay| < {} around +-90 deg where the Y-Z-X Euler angles (Eq. 4) fail",
+          r.t, r.y[q_psi_pay] * kRadToDeg, kSingularityCos);
+      return;
+    case EventKind::kCanopySingularity:
+      result.status = RunStatus::kSingularity;
+      result.message = fmt::format(
+          "parachute joint singularity at t = {:.6f} s ({}): phi_par reached the band "
+          "|cos phi_par| < {} around +-90 deg where the Y-X-Z joint angles (Eq. 6) fail",
+          r.t, hit.name, kSingularityCos);
+      return;
+    case EventKind::kSeparation:
+      result.status = RunStatus::kCompleted;
+      result.message = fmt::format("separation at t = {:.6f} s", r.t);
+      return;
+    default:
+      result.status = RunStatus::kGround;
+      result.message =
+          fmt::format("ground contact (payload CG altitude x0 = 0) at t = {:.6f} s", r.t);
+      return;
+  }
+}
+
+template <class L, class Eom>
+RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
+                        const StateVector& u0, const IntegratorSettings& integrator,
                         const RunSettings& run) {
+  constexpr int NY = L::kNy, NQ = L::kNq, NU = L::kNu;
+  using Y = Vec<NY>;
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
-  result.history = TimeHistory(history_columns());
+  result.history = TimeHistory(history_columns_of<L>(model));
   const std::size_t expected_rows =
       static_cast<std::size_t>(std::min(run.end_time_s / run.output_interval_s, 1e6)) + 2;
   if (run.record_history) result.history.reserve_rows(expected_rows);
 
   Eom stages;   // integrator stages
   Eom outputs;  // output rows: evaluated separately so stage values never leak in
-  auto rhs = [&model, &stages](double t, const YVec& y, YVec& dydt) {
-    stages.rhs(model, t, y, dydt);
-  };
+  auto rhs = [&model, &stages](double t, const Y& y, Y& dydt) { stages.rhs(model, t, y, dydt); };
   std::vector<double> row(result.history.columns().size());
   // The last output row's state, for a run that ends in an exception (with or without history).
   double last_output_t = 0.0;
-  YVec last_output_y = YVec::Zero();
+  Y last_output_y = Y::Zero();
   bool wall_time_exceeded = false;
-  auto observer = [&](double t, const YVec& y) {
-    const system::Workspace& ws_output = outputs.output(model, t, y);
+  auto observer = [&](double t, const Y& y) {
+    const system::WorkspaceOf<L>& ws_output = outputs.output(model, t, y);
     if (run.record_history) {
-      fill_row(model, t, y, ws_output, outputs.energy(model, y), row);
+      const system::Energy e = outputs.energy(model, y);
+      fill_row<L>(RowContext<L>{model, t, y, ws_output, e}, row);
       result.history.append(row.data());
     }
-    accumulate_metrics(model, t, y, ws_output, result.metrics);
+    accumulate_metrics<L>(model, t, y, ws_output, result.metrics);
     last_output_t = t;
     last_output_y = y;
     if (run.wall_time_limit_s &&
@@ -189,45 +201,57 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
     }
     return true;
   };
-  YVec y0;
+  Y y0;
   y0 << q0, u0;
-  std::vector<Event<kNy>> events = model_events(model, run, y0);
+  std::vector<Event<NY>> events = model_events<L>(model, y0);
+  if (run.separation_time_s) {
+    const double t_sep = *run.separation_time_s;
+    events.push_back({to_string(EventKind::kSeparation),
+                      [t_sep](double t, const Y&) { return t - t_sep; }, +1, true,
+                      EventKind::kSeparation});
+  }
+  constexpr int x0 = L::kTranslation;
   if (run.stop_at_ground) {
-    events.push_back({"ground", [](double, const YVec& y) { return y[system::kX0]; }, -1, true});
+    events.push_back({to_string(EventKind::kGround), [](double, const Y& y) { return y[x0]; }, -1,
+                      true, EventKind::kGround});
   }
   // The payload's Y-Z-X Euler angles are singular at psi_pay = +-90 deg (Eq. 4): an adaptive step
   // can jump over any pointwise check, but not over a located sign change of |cos psi| - eps.
-  events.push_back({std::string(kSingularityEvent),
-                    [](double, const YVec& y) {
-                      return std::abs(std::cos(y[system::kPsiPay])) - kSingularityCos;
-                    },
-                    -1, true});
-  events.push_back({std::string(kParachuteSingularityEvent),
-                    [](double, const YVec& y) {
-                      return std::abs(std::cos(y[system::kPhiPar])) - kSingularityCos;
-                    },
-                    -1, true});
+  constexpr int psi_pay = L::kPayloadRotation + 1;
+  events.push_back(
+      {to_string(EventKind::kPayloadSingularity),
+       [](double, const Y& y) { return std::abs(std::cos(y[psi_pay])) - kSingularityCos; }, -1,
+       true, EventKind::kPayloadSingularity});
+  for (int i = 0; i < L::kCanopies; ++i) {
+    const int phi_par = L::canopy_rotation(i) + 1;
+    events.push_back(
+        {std::string(to_string(EventKind::kCanopySingularity)) + system::canopy_suffix(model, i),
+         [phi_par](double, const Y& y) { return std::abs(std::cos(y[phi_par])) - kSingularityCos; },
+         -1, true, EventKind::kCanopySingularity, i});
+  }
 
   auto keep_last_output = [&] {
     if (result.metrics.rows == 0) return;
     result.t_final_s = last_output_t;
-    result.q_final = last_output_y.head<kNq>();
-    result.u_final = last_output_y.tail<kNu>();
+    result.q_final = last_output_y.template head<NQ>();
+    result.u_final = last_output_y.template tail<NU>();
   };
+  result.q_final = q0;
+  result.u_final = u0;
   try {
     // Peaks at every accepted step, from the stage evaluation the integrator made there.
-    auto on_step = [&](double t, const YVec&) {
-      accumulate_peaks(model, t, stages.last(), result.metrics);
+    auto on_step = [&](double t, const Y&) {
+      accumulate_peaks<L>(model, t, stages.last(), result.metrics);
     };
-    const IntegrationResult<kNy> r = integrate(rhs, 0.0, y0, run.end_time_s, integrator, events,
-                                               run.output_interval_s, observer, on_step);
+    const IntegrationResult<NY> r = integrate(rhs, 0.0, y0, run.end_time_s, integrator, events,
+                                              run.output_interval_s, observer, on_step);
     result.t_final_s = r.t;
-    result.q_final = r.y.head<kNq>();
-    result.u_final = r.y.tail<kNu>();
+    result.q_final = r.y.template head<NQ>();
+    result.u_final = r.y.template tail<NU>();
     result.steps = r.steps;
     result.rejected_steps = r.rejected_steps;
     result.rhs_evaluations = r.rhs_evaluations;
-    for (const auto& hit : r.events) result.events.push_back({hit.name, hit.t});
+    for (const auto& hit : r.events) result.events.push_back({hit.kind, hit.leg, hit.name, hit.t});
     result.message = r.message;
     switch (r.reason) {
       case StopReason::kEndTime:
@@ -241,26 +265,7 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
         }
         break;
       case StopReason::kTerminalEvent:
-        if (!r.events.empty() && r.events.back().name == kSingularityEvent) {
-          result.status = RunStatus::kSingularity;
-          result.message = fmt::format(
-              "payload attitude singularity at t = {:.6f} s: psi_pay = {:.3f} deg reached the "
-              "band |cos psi_pay| < {} around +-90 deg where the Y-Z-X Euler angles (Eq. 4) fail",
-              r.t, r.y[system::kPsiPay] * kRadToDeg, kSingularityCos);
-        } else if (!r.events.empty() && r.events.back().name == kParachuteSingularityEvent) {
-          result.status = RunStatus::kSingularity;
-          result.message = fmt::format(
-              "parachute joint singularity at t = {:.6f} s: phi_par = {:.3f} deg reached the band "
-              "|cos phi_par| < {} around +-90 deg where the Y-X-Z joint angles (Eq. 6) fail",
-              r.t, r.y[system::kPhiPar] * kRadToDeg, kSingularityCos);
-        } else if (!r.events.empty() && r.events.back().name == "separation") {
-          result.status = RunStatus::kCompleted;
-          result.message = fmt::format("separation at t = {:.6f} s", r.t);
-        } else {
-          result.status = RunStatus::kGround;
-          result.message =
-              fmt::format("ground contact (payload CG altitude x0 = 0) at t = {:.6f} s", r.t);
-        }
+        terminal_event_status(r, psi_pay, result);
         break;
       case StopReason::kMaxSteps:
         result.status = RunStatus::kStepBudget;
@@ -294,12 +299,25 @@ RunResult simulate_with(const system::PrpsModel& model, const system::QVec& q0,
 
 }  // namespace
 
-RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const system::UVec& u0,
+RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const StateVector& u0,
                    const IntegratorSettings& integrator, const RunSettings& run) {
-  if (run.formulation == Formulation::kNewtonEuler) {
-    return simulate_with<NewtonEulerEom>(model, q0, u0, integrator, run);
-  }
-  return simulate_with<KaneEom>(model, q0, u0, integrator, run);
+  return system::dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    if (q0.size() != L::kNq || u0.size() != L::kNu) {
+      throw std::invalid_argument(fmt::format(
+          "simulate: the system has {} coordinates and {} speeds, the initial state {} and {}",
+          L::kNq, L::kNu, q0.size(), u0.size()));
+    }
+    if (run.formulation == Formulation::kNewtonEuler) {
+      if constexpr (std::is_same_v<L, system::PaperLayout>) {
+        return simulate_with<L, NewtonEulerEom>(model, q0, u0, integrator, run);
+      } else {
+        throw std::invalid_argument(
+            "the Newton-Euler formulation covers the one-canopy system in the payload form only");
+      }
+    }
+    return simulate_with<L, KaneEom<L>>(model, q0, u0, integrator, run);
+  });
 }
 
 }  // namespace prps::sim

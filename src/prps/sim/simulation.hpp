@@ -38,16 +38,21 @@ enum class RunStatus { kCompleted, kGround, kDiverged, kSingularity, kStepBudget
 const char* to_string(RunStatus status);
 
 struct RunEvent {
-  std::string name;
+  EventKind kind = EventKind::kOther;
+  int leg = -1;      // the canopy it belongs to, -1 for the system
+  std::string name;  // as in the outputs: the kind's name with the canopy's suffix
   double t_s = 0.0;
 };
+
+/// A state of any layout, sized by the model (its names: system::state_names).
+using StateVector = Eigen::VectorXd;
 
 struct RunResult {
   RunStatus status = RunStatus::kCompleted;
   std::string message;
   double t_final_s = 0.0;
-  system::QVec q_final = system::QVec::Zero();
-  system::UVec u_final = system::UVec::Zero();
+  StateVector q_final;
+  StateVector u_final;
   long steps = 0;
   long rejected_steps = 0;
   long rhs_evaluations = 0;
@@ -57,12 +62,14 @@ struct RunResult {
   TimeHistory history;
 };
 
-/// The columns every run records (SI units; io converts angles to degrees).
-std::vector<Column> history_columns();
+/// The columns a run of `model` records (SI units; io converts angles to degrees).
+std::vector<Column> history_columns(const system::PrpsModel& model);
 
-/// Simulates `model` from (q0, u0) at t = 0. Never throws for a diverging or singular run: the
-/// status says what happened and the history keeps what was computed up to then.
-RunResult simulate(const system::PrpsModel& model, const system::QVec& q0, const system::UVec& u0,
+/// Simulates `model` from (q0, u0) at t = 0; q0 and u0 have the model's layout sizes
+/// (std::invalid_argument otherwise). Never throws for a diverging or singular run: the status
+/// says what happened and the history keeps what was computed up to then. The Newton-Euler
+/// formulation is available for the one-canopy payload form only (std::invalid_argument).
+RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const StateVector& u0,
                    const IntegratorSettings& integrator, const RunSettings& run);
 
 }  // namespace prps::sim

@@ -1,9 +1,12 @@
 #pragma once
-// The 12-DoF Parachute-Riser-Payload System: bodies and joints of the paper (Sections 3.1-3.4)
-// assembled with the force and mass models, and its equations of motion.
+// The recovery system: the payload and its legs (a riser and a canopy each, cluster_layout.hpp)
+// assembled with the force and mass models, and its equations of motion. The paper's 12-DoF
+// Parachute-Riser-Payload System (Sections 3.1-3.4) is the one-leg case.
 //
 // Data flow (DESIGN.md): PrpsParams (validated) -> PrpsModel (immutable) -> evaluate(model, state,
-// workspace). Nothing here is global, so two models can run side by side.
+// workspace). Nothing here is global, so two models can run side by side. The model is one type
+// for every layout; the equations of motion are templates on the layout (compiled for each
+// (N, form) in prps_model.cpp) and dispatch_layout picks the instance a model needs.
 #include <array>
 #include <optional>
 #include <stdexcept>
@@ -11,81 +14,17 @@
 #include <vector>
 
 #include "prps/math/types.hpp"
-#include "prps/models/aerodynamics.hpp"
-#include "prps/models/atmosphere.hpp"
-#include "prps/models/canopy.hpp"
 #include "prps/models/density_table.hpp"
-#include "prps/models/inflation.hpp"
-#include "prps/models/riser.hpp"
-#include "prps/models/wake.hpp"
-#include "prps/models/wind.hpp"
 #include "prps/multibody/chain.hpp"
 #include "prps/multibody/kane.hpp"
-#include "prps/system/prps_topology.hpp"
+#include "prps/system/cluster_layout.hpp"
 #include "prps/system/state_layout.hpp"
+#include "prps/system/system_params.hpp"
 
 namespace prps::system {
 
-struct PayloadParams {
-  double mass_kg = 0.0;                  // m1
-  Mat3 inertia_B1_kg_m2 = Mat3::Zero();  // I_B1/O1
-  Vec3 r_J1_O1_B1_m = Vec3::Zero();      // riser attachment from the payload CG
-};
-
-/// Parachute mass properties. Without a canopy model they are the constant inputs below; with
-/// one (`canopy`) they follow the inflation factor and the air density (Eqs. 17, 35, 37-38) and
-/// the constant inputs are unused.
-struct ParachuteParams {
-  double mass_kg = 0.0;                  // m3 = mC + mL: the mass gravity acts on
-  double apparent_mass_kg = 0.0;         // m3A, added to the translational mass only (Eq. 34a)
-  Mat3 inertia_B3_kg_m2 = Mat3::Zero();  // I_B3/O3
-  double cg_distance_m = 0.0;            // Lcm: O3 = J2 + Lcm X_B3 (Eq. 17)
-  std::optional<models::CanopyParams> canopy;  // variable mass properties (MODEL.md section 3)
-  /// Switch (MODEL.md section 3): translational mass m3 + mI + m3A instead of m3 + m3A.
-  bool included_mass_in_translation = false;
-  /// Eq. 33 schedule; absent: f_inf = 1 at all times (the canopy is open from t = 0).
-  std::optional<models::InflationParams> inflation;
-};
-
-struct EnvironmentParams {
-  double gravity_m_per_s2 = 9.80665;
-  models::AtmosphereKind atmosphere = models::AtmosphereKind::kNone;
-  models::TropicalAtmosphereParams tropical;         // for kIndianTropical
-  std::optional<double> constant_density_kg_per_m3;  // uniform air (overrides `atmosphere`)
-  std::vector<models::WindPoint> wind;               // empty: calm
-  double launch_azimuth_rad = 0.0;                   // psi_L (MODEL.md section 1)
-};
-
-/// Aerodynamics of both bodies (Eqs. 30, 39; MODEL.md section 4). An absent body has none.
-struct AeroOptions {
-  std::optional<models::AeroParams> payload;    // moment reference at the payload CG
-  std::optional<models::AeroParams> parachute;  // force and moment reference at J2 + L1 X_B3
-  /// L1: J2 to the parachute's reference point along X_B3 (the canopy model's L1 when present).
-  double parachute_reference_distance_m = 93.0;
-  /// Option: air-relative velocity at the reference point instead of the CG.
-  bool velocity_at_reference_point = false;
-  /// Switch: the payload's force factor is f_inf too (default 1).
-  bool inflation_factor_on_payload = false;
-  /// Forebody wake on the parachute's dynamic pressure (Eqs. 31-32); absent: off.
-  std::optional<models::WakeParams> wake;
-};
-
-/// Deployment (MODEL.md section 4): the slack riser pays out from the payload and its mass moves
-/// at mdot = lambda Ldot while L < L0, loading the parachute with F_GT and the payload with
-/// F_ME, M_ME (Eqs. 28-29).
-struct DeploymentParams {
-  bool enabled = false;
-  double mass_per_length_kg_per_m = 0.0;  // lambda (default m2/L0)
-};
-
-struct PrpsParams {
-  PayloadParams payload;
-  models::RiserParams riser;
-  ParachuteParams parachute;
-  EnvironmentParams environment;
-  AeroOptions aero;
-  DeploymentParams deployment;
-};
+/// Largest number of bodies of any compiled layout (confluence form, kMaxCanopies legs).
+inline constexpr int kMaxBodies = 2 + 2 * kMaxCanopies;
 
 /// The sources of active loads, reported separately by `prps eom`. `mass_rate` holds the
 /// -mdot (v - v_air) and -Idot omega terms of Eq. 3 as a force at the CG and a moment: the Kane
@@ -103,23 +42,31 @@ enum LoadSource : int {
 inline constexpr std::array<const char*, kNumLoadSources> kLoadSourceNames{
     "gravity", "riser", "aero", "thrust", "mass_ejection", "mass_rate"};
 
-/// Every model input and output of one evaluation, kept for output (DESIGN rule 9).
-struct ModelInputs {
+/// Every model input and output of one canopy in one evaluation (DESIGN rule 9).
+struct CanopyInputs {
   double f_inf = 1.0;  // Eq. 33
   double f_inf_rate_per_s = 0.0;
   models::InflationStage stage = models::InflationStage::kFullOpen;
-  std::array<double, kNb> density_kg_per_m3{};  // at the payload and parachute CGs (MODEL.md 3)
-  std::array<Vec3, kNb> wind_N{};               // wind velocity there (the riser has no aero)
-  double density_gradient_parachute_kg_per_m4 = 0.0;  // drho/dh at O3 (with the canopy model)
-  double density_rate_parachute_kg_per_m3_s = 0.0;    // rho_dot = drho/dh hdot at O3
-  models::CanopyProperties canopy;                    // when the canopy model is on
-  double cg_distance_rate_m_per_s = 0.0;  // Lcm_dot (neglected in the kinematics, MODEL.md 2)
-  double wake_ratio = 1.0;                // Q_par / Q_inf (Eq. 31)
+  double density_kg_per_m3 = 0.0;           // at the canopy CG (MODEL.md 3)
+  Vec3 wind_N = Vec3::Zero();               // wind velocity there
+  double density_gradient_kg_per_m4 = 0.0;  // drho/dh at O3 (with the canopy model)
+  double density_rate_kg_per_m3_s = 0.0;    // rho_dot = drho/dh hdot at O3
+  models::CanopyProperties canopy;          // when the canopy model is on
+  double cg_distance_rate_m_per_s = 0.0;    // Lcm_dot (neglected in the kinematics, MODEL.md 2)
+  double wake_ratio = 1.0;                  // Q_par / Q_inf (Eq. 31)
+  models::AeroLoads aero;
+  Vec3 aero_force_N = Vec3::Zero();
+  double transfer_mass_rate_kg_per_s = 0.0;  // lambda Ldot while its riser pays out
+};
+
+/// Every model input and output of one evaluation, kept for output (DESIGN rule 9).
+template <int NCanopies>
+struct ModelInputs {
+  double density_payload_kg_per_m3 = 0.0;  // at the payload CG
+  Vec3 wind_payload_N = Vec3::Zero();
   models::AeroLoads aero_payload;
-  models::AeroLoads aero_parachute;
   Vec3 aero_force_payload_N = Vec3::Zero();
-  Vec3 aero_force_parachute_N = Vec3::Zero();
-  double transfer_mass_rate_kg_per_s = 0.0;  // lambda Ldot while paying out
+  std::array<CanopyInputs, NCanopies> canopies{};
 };
 
 /// A failure of the equations of motion at a state (singular attitude, non-finite result).
@@ -128,19 +75,35 @@ class DynamicsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Everything one evaluation computes, preallocated and reused: the kinematics, mass properties,
-/// loads per body and per source, the assembled system and the results.
-struct Workspace {
-  std::array<multibody::BodyKinematics<kNu>, kNb> kin;
-  std::array<multibody::BodyInertia, kNb> inertia;
-  std::array<multibody::BodyLoad, kNb> loads;  // totals
-  std::array<std::array<multibody::BodyLoad, kNumLoadSources>, kNb> load_by_source;
-  multibody::ChainGeometry<kNb> geometry;
-  multibody::KaneSystem<kNu> kane;
-  double riser_tension_N = 0.0;
-  ModelInputs inputs;
-  QVec qdot = QVec::Zero();
-  UVec udot = UVec::Zero();
+/// Everything one evaluation of layout L computes, preallocated and reused: the kinematics, mass
+/// properties, loads per body and per source, the assembled system and the results.
+template <class L>
+struct WorkspaceOf {
+  using Layout = L;
+  std::array<multibody::BodyKinematics<L::kNu>, L::kNb> kin;
+  std::array<multibody::BodyInertia, L::kNb> inertia;
+  std::array<multibody::BodyLoad, L::kNb> loads;  // totals
+  std::array<std::array<multibody::BodyLoad, kNumLoadSources>, L::kNb> load_by_source;
+  multibody::ChainGeometry<L::kNb> geometry;
+  multibody::KaneSystem<L::kNu> kane;
+  std::array<double, L::kCanopies> riser_tension_N{};  // each leg's riser (Eq. 27)
+  double confluence_tension_N = 0.0;                   // the main riser (confluence form)
+  /// Generalized active forces added to the right side as they are (confluence form): a riser
+  /// spring whose inboard end is the massless confluence point is not a load on a body, but its
+  /// pair of forces along the riser has the virtual power -T Ldot, so it is exactly -T on its own
+  /// extension speed and nothing on the others (docs/model.md, "Clusters").
+  Vec<L::kNu> direct_force = Vec<L::kNu>::Zero();
+  ModelInputs<L::kCanopies> inputs;
+  Vec<L::kNq> qdot = Vec<L::kNq>::Zero();
+  Vec<L::kNu> udot = Vec<L::kNu>::Zero();
+};
+/// The paper's system's workspace.
+using Workspace = WorkspaceOf<PaperLayout>;
+
+/// A canopy's compiled models.
+struct LegModels {
+  std::optional<models::CanopyModel> canopy;
+  std::optional<models::InflationSchedule> inflation;
 };
 
 /// The compiled, immutable model.
@@ -150,11 +113,15 @@ class PrpsModel {
   explicit PrpsModel(const PrpsParams& params);
 
   const PrpsParams& params() const { return params_; }
-  const multibody::ChainTopology<kNu, kNb>& topology() const { return kPrpsTopology; }
+  LayoutId layout() const { return layout_; }
+  int canopies() const { return layout_.canopies; }
+  const LegParams& leg(int i) const { return params_.legs[i]; }
   const models::Atmosphere& atmosphere() const { return atmosphere_; }
   const models::WindProfile& wind() const { return wind_; }
-  const std::optional<models::CanopyModel>& canopy() const { return canopy_; }
-  const std::optional<models::InflationSchedule>& inflation() const { return inflation_; }
+  const std::optional<models::CanopyModel>& canopy(int leg) const { return legs_[leg].canopy; }
+  const std::optional<models::InflationSchedule>& inflation(int leg) const {
+    return legs_[leg].inflation;
+  }
 
   /// Air at a geometric altitude: the atmosphere, or the uniform density when one is set.
   models::AtmosphereSample air(double altitude_m) const;
@@ -163,9 +130,10 @@ class PrpsModel {
   /// for the standard atmospheres: what the equations of motion need, at a seventh of the cost.
   models::DensitySample density(double altitude_m) const;
 
-  /// The chain's point offsets at the start of every evaluation (Eqs. 15-17): the riser's
-  /// attachment on the payload and Lcm (with the canopy model Lcm is set per evaluation).
-  const multibody::ChainGeometry<kNb>& geometry() const { return geometry_; }
+  /// The chain's point offsets at the start of every evaluation (Eqs. 15-17) by body index: the
+  /// risers' attachments on the payload and Lcm (with the canopy model Lcm is set per
+  /// evaluation). Entries past the layout's body count are unused.
+  const multibody::ChainGeometry<kMaxBodies>& geometry() const { return geometry_; }
 
   /// Gravity on body k's own mass (Eq. 26; the apparent mass is not weighed, MODEL.md 3), N.
   const Vec3& weight_N(int k) const { return weight_N_[k]; }
@@ -175,15 +143,15 @@ class PrpsModel {
 
  private:
   PrpsParams params_;
+  LayoutId layout_;
   // Constant per model, so built once: a vector assembled from scalars at every evaluation was
   // read back as packets right after (a store-forwarding stall each).
-  std::array<Vec3, kNb> weight_N_{};
-  multibody::ChainGeometry<kNb> geometry_;
+  std::array<Vec3, kMaxBodies> weight_N_{};
+  multibody::ChainGeometry<kMaxBodies> geometry_;
   models::Atmosphere atmosphere_;
   std::optional<models::DensityTable> density_table_;
   models::WindProfile wind_;
-  std::optional<models::CanopyModel> canopy_;
-  std::optional<models::InflationSchedule> inflation_;
+  std::vector<LegModels> legs_;
 };
 
 /// How much of the Workspace an evaluation fills.
@@ -196,31 +164,65 @@ enum class Fill {
   kDynamics,
 };
 
+struct Energy;
+struct Momentum;
+
+/// The equations of motion of layout L, compiled once per layout in the library
+/// (equations_*.cpp); the free functions below are what callers use.
+template <class L>
+struct Equations {
+  using Q = Vec<L::kNq>;
+  using U = Vec<L::kNu>;
+  using Y = Vec<L::kNy>;
+  static void prepare(const PrpsModel& model, double t, const Q& q, const U& u, WorkspaceOf<L>& ws,
+                      Fill fill);
+  static void evaluate(const PrpsModel& model, double t, const Q& q, const U& u, WorkspaceOf<L>& ws,
+                       Fill fill);
+  static void derivatives(const PrpsModel& model, double t, const Y& y, Y& dydt,
+                          WorkspaceOf<L>& ws);
+  static Energy energy(const PrpsModel& model, const U& u, const WorkspaceOf<L>& ws);
+  static Momentum momentum(const WorkspaceOf<L>& ws);
+};
+
 /// Everything but the dynamics at (t, q, u): kinematic equations (ws.qdot), mass properties,
 /// chain kinematics and every active load. Shared with any other formulation of the dynamics
 /// (the Newton-Euler cross-check uses the kinematics, mass properties and loads from here).
-void prepare(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
-             Fill fill = Fill::kAll);
+/// The model's layout must be L (dispatch_layout).
+template <class L>
+void prepare(const PrpsModel& model, double t, const Vec<L::kNq>& q, const Vec<L::kNu>& u,
+             WorkspaceOf<L>& ws, Fill fill = Fill::kAll) {
+  Equations<L>::prepare(model, t, q, u, ws, fill);
+}
 
 /// Equations of motion at (t, q, u): fills ws.qdot (kinematic equations) and ws.udot (Eq. 3),
 /// with every intermediate kept in `ws` for output. Throws DynamicsError at the payload attitude
 /// singularity.
-void evaluate(const PrpsModel& model, double t, const QVec& q, const UVec& u, Workspace& ws,
-              Fill fill = Fill::kAll);
+template <class L>
+void evaluate(const PrpsModel& model, double t, const Vec<L::kNq>& q, const Vec<L::kNu>& u,
+              WorkspaceOf<L>& ws, Fill fill = Fill::kAll) {
+  Equations<L>::evaluate(model, t, q, u, ws, fill);
+}
 
 /// Integrator right-hand side over y = [q; u]: evaluate with Fill::kDynamics.
-void derivatives(const PrpsModel& model, double t, const YVec& y, YVec& dydt, Workspace& ws);
+template <class L>
+void derivatives(const PrpsModel& model, double t, const Vec<L::kNy>& y, Vec<L::kNy>& dydt,
+                 WorkspaceOf<L>& ws) {
+  Equations<L>::derivatives(model, t, y, dydt, ws);
+}
 
 /// Mechanical energy parts at the state in `ws` (after evaluate with Fill::kAll: the kinetic part
-/// needs the full mass matrix): kinetic 1/2 u^T M u, gravity
-/// potential sum m_i g x_i, riser strain energy.
+/// needs the full mass matrix): kinetic 1/2 u^T M u, gravity potential sum m_i g x_i, strain
+/// energy of every riser (models/riser.hpp).
 struct Energy {
   double kinetic_J = 0.0;
   double gravity_J = 0.0;
   double strain_J = 0.0;
   double total() const { return kinetic_J + gravity_J + strain_J; }
 };
-Energy energy(const PrpsModel& model, const UVec& u, const Workspace& ws);
+template <class L>
+Energy energy(const PrpsModel& model, const Vec<L::kNu>& u, const WorkspaceOf<L>& ws) {
+  return Equations<L>::energy(model, u, ws);
+}
 
 /// System CG in N and the angular momentum about it, in N (after evaluate).
 struct Momentum {
@@ -228,7 +230,10 @@ struct Momentum {
   Vec3 linear_N = Vec3::Zero();
   Vec3 angular_about_cm_N = Vec3::Zero();
 };
-Momentum momentum(const Workspace& ws);
+template <class L>
+Momentum momentum(const WorkspaceOf<L>& ws) {
+  return Equations<L>::momentum(ws);
+}
 
 /// Inertial pitch (about Y_N) and yaw of a body's X axis: the first two angles of the Y-Z-X
 /// sequence of C_N_B (for the payload they equal theta_pay and psi_pay).

@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "prps/math/types.hpp"
+#include "prps/system/cluster_layout.hpp"
 
 namespace prps::system {
 
@@ -51,6 +52,13 @@ inline constexpr std::array<std::string_view, kNu> kUUnits{"rad/s", "rad/s", "ra
                                                            "rad/s", "rad/s", "rad/s", "rad/s",
                                                            "m/s",   "m/s",   "m/s",   "m/s"};
 inline constexpr std::array<std::string_view, kNb> kBodyNames{"payload", "riser", "parachute"};
+
+// The paper's order is the first cluster layout's (cluster_layout.hpp).
+static_assert(PaperLayout::kNu == kNu && PaperLayout::kNb == kNb);
+static_assert(PaperLayout::riser_rotation(0) == kThetaRiser &&
+              PaperLayout::canopy_rotation(0) == kThetaPar);
+static_assert(PaperLayout::kTranslation == kX0 && PaperLayout::riser_extension(0) == kLRiser);
+static_assert(PaperLayout::riser_body(0) == kRiser && PaperLayout::canopy_body(0) == kParachute);
 
 /// True for the coordinates that are angles (converted to degrees at the io boundary).
 constexpr bool is_angle(int i) {

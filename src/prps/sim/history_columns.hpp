@@ -1,0 +1,284 @@
+#pragma once
+// The columns of a run's time history, generated from the model: one list of column specs (name,
+// unit, whether it repeats per canopy, how to read it) drives both the header and every row, so
+// the two cannot disagree. A per-canopy column carries the canopy's suffix
+// (system/state_names.hpp): `riser_tension_main2`, `r_NO3_main2_N_x`; the one-canopy payload form
+// keeps the paper's names.
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "prps/sim/time_history.hpp"
+#include "prps/system/prps_model.hpp"
+#include "prps/system/state_names.hpp"
+
+namespace prps::sim {
+
+/// East and north components of a horizontal N vector (Y_N, Z_N at azimuth psi_L; MODEL.md 1).
+inline std::array<double, 2> east_north(const Vec3& v_N, double azimuth_rad) {
+  const double c = std::cos(azimuth_rad), s = std::sin(azimuth_rad);
+  // Z_N = (sin psi_L east, cos psi_L north), Y_N = Z_N x X_N = (cos psi_L east, -sin psi_L north).
+  return {c * v_N.y() + s * v_N.z(), -s * v_N.y() + c * v_N.z()};
+}
+
+/// Angle of a body's X axis from the vertical X_N.
+inline double swing_angle(const Mat3& C_N_B) {
+  return std::acos(std::clamp(C_N_B(0, 0), -1.0, 1.0));
+}
+
+/// What one history row is computed from: a state evaluated into `ws` with Fill::kAll.
+template <class L>
+struct RowContext {
+  const system::PrpsModel& model;
+  double t;
+  const Vec<L::kNy>& y;
+  const system::WorkspaceOf<L>& ws;
+  const system::Energy& energy;
+  const system::CanopyInputs& canopy(int leg) const { return ws.inputs.canopies[leg]; }
+  const multibody::BodyKinematics<L::kNu>& canopy_body(int leg) const {
+    return ws.kin[L::canopy_body(leg)];
+  }
+  const multibody::BodyKinematics<L::kNu>& riser_body(int leg) const {
+    return ws.kin[L::riser_body(leg)];
+  }
+  const multibody::BodyKinematics<L::kNu>& payload() const { return ws.kin[L::kPayloadBody]; }
+};
+
+/// Where a column sits in the naming scheme and how it repeats.
+enum class ColumnScope {
+  kSystem,      // once
+  kCanopy,      // once per canopy, suffix appended to the name
+  kCanopyAxis,  // once per canopy and axis x, y, z: "<name><suffix>_N_<axis>"
+  kSystemAxis,  // once per axis: "<name>_N_<axis>"
+  kConfluence,  // once, confluence form only, "<name>_confluence"
+  kConfluenceAxis,
+};
+
+/// One column spec: `value(row, leg, axis)` reads it (leg and axis unused where they do not apply).
+template <class L>
+struct ColumnSpec {
+  const char* name;
+  const char* unit;
+  ColumnScope scope;
+  double (*value)(const RowContext<L>& row, int leg, int axis);
+};
+
+/// Every history column after t, q and u, in output order.
+template <class L>
+const std::vector<ColumnSpec<L>>& column_specs() {
+  using R = RowContext<L>;
+  using S = ColumnScope;
+  constexpr int conf = L::kConfluenceBody;
+  static const std::vector<ColumnSpec<L>> specs{
+      // Positions in N of the CGs O1, O2, O3 and the joints J1, J2 (Eq. 15).
+      {"r_NO1", "m", S::kSystemAxis, [](const R& r, int, int a) { return r.payload().cg.r_N[a]; }},
+      {"r_NO2", "m", S::kConfluenceAxis,
+       [](const R& r, int, int a) { return r.ws.kin[conf < 0 ? 0 : conf].cg.r_N[a]; }},
+      {"r_NJ1", "m", S::kConfluenceAxis,
+       [](const R& r, int, int a) { return r.ws.kin[conf < 0 ? 0 : conf].origin.r_N[a]; }},
+      {"r_NO2", "m", S::kCanopyAxis,
+       [](const R& r, int i, int a) { return r.riser_body(i).cg.r_N[a]; }},
+      {"r_NO3", "m", S::kCanopyAxis,
+       [](const R& r, int i, int a) { return r.canopy_body(i).cg.r_N[a]; }},
+      {"r_NJ1", "m", S::kCanopyAxis,
+       [](const R& r, int i, int a) { return r.riser_body(i).origin.r_N[a]; }},
+      {"r_NJ2", "m", S::kCanopyAxis,
+       [](const R& r, int i, int a) { return r.canopy_body(i).origin.r_N[a]; }},
+      {"riser_length", "m", S::kConfluence,
+       [](const R& r, int, int) { return L::kConfluence ? r.y[L::kConfluenceExtension] : 0.0; }},
+      {"riser_tension", "N", S::kConfluence,
+       [](const R& r, int, int) { return r.ws.confluence_tension_N; }},
+      {"riser_length", "m", S::kCanopy,
+       [](const R& r, int i, int) { return r.y[L::riser_extension(i)]; }},
+      {"riser_tension", "N", S::kCanopy,
+       [](const R& r, int i, int) { return r.ws.riser_tension_N[i]; }},
+      {"pitch_pay", "rad", S::kSystem,
+       [](const R& r, int, int) {
+         return system::inertial_pitch_yaw(r.payload().C_N_B).pitch_rad;
+       }},
+      {"yaw_pay", "rad", S::kSystem,
+       [](const R& r, int, int) { return system::inertial_pitch_yaw(r.payload().C_N_B).yaw_rad; }},
+      {"pitch_par", "rad", S::kCanopy,
+       [](const R& r, int i, int) {
+         return system::inertial_pitch_yaw(r.canopy_body(i).C_N_B).pitch_rad;
+       }},
+      {"yaw_par", "rad", S::kCanopy,
+       [](const R& r, int i, int) {
+         return system::inertial_pitch_yaw(r.canopy_body(i).C_N_B).yaw_rad;
+       }},
+      {"energy_kinetic", "J", S::kSystem, [](const R& r, int, int) { return r.energy.kinetic_J; }},
+      {"energy_potential", "J", S::kSystem,
+       [](const R& r, int, int) { return r.energy.gravity_J + r.energy.strain_J; }},
+      // Model inputs and outputs.
+      {"f_inf", "", S::kCanopy, [](const R& r, int i, int) { return r.canopy(i).f_inf; }},
+      {"f_inf_rate", "per_s", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).f_inf_rate_per_s; }},
+      {"aero_force_payload", "N", S::kSystem,
+       [](const R& r, int, int) { return r.ws.inputs.aero_force_payload_N.norm(); }},
+      {"aero_force_parachute", "N", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).aero_force_N.norm(); }},
+      {"alpha_total_payload", "rad", S::kSystem,
+       [](const R& r, int, int) { return r.ws.inputs.aero_payload.alpha_total_rad; }},
+      {"alpha_total_parachute", "rad", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).aero.alpha_total_rad; }},
+      {"dynamic_pressure_payload", "Pa", S::kSystem,
+       [](const R& r, int, int) { return r.ws.inputs.aero_payload.dynamic_pressure_Pa; }},
+      {"dynamic_pressure_parachute", "Pa", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).aero.dynamic_pressure_Pa; }},
+      {"wake_ratio", "", S::kCanopy, [](const R& r, int i, int) { return r.canopy(i).wake_ratio; }},
+      {"Lcm", "m", S::kCanopy,
+       [](const R& r, int i, int) { return r.ws.geometry.cg_offset_B[L::canopy_body(i)].x(); }},
+      {"L1_minus_Lcm", "m", S::kCanopy,
+       [](const R& r, int i, int) {
+         return r.model.leg(i).parachute.reference_distance_m -
+                r.ws.geometry.cg_offset_B[L::canopy_body(i)].x();
+       }},
+      {"Lcm_rate", "m/s", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).cg_distance_rate_m_per_s; }},
+      {"m3A", "kg", S::kCanopy,
+       [](const R& r, int i, int) {
+         return r.model.canopy(i) ? r.canopy(i).canopy.apparent_mass_kg
+                                  : r.model.leg(i).parachute.apparent_mass_kg;
+       }},
+      {"mI", "kg", S::kCanopy,
+       [](const R& r, int i, int) {
+         return r.model.canopy(i) ? r.canopy(i).canopy.included_mass_kg : 0.0;
+       }},
+      {"density_payload", "kg_per_m3", S::kSystem,
+       [](const R& r, int, int) { return r.ws.inputs.density_payload_kg_per_m3; }},
+      {"density_parachute", "kg_per_m3", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).density_kg_per_m3; }},
+      {"wind_east", "m/s", S::kSystem,
+       [](const R& r, int, int) {
+         return east_north(r.ws.inputs.wind_payload_N,
+                           r.model.params().environment.launch_azimuth_rad)[0];
+       }},
+      {"wind_north", "m/s", S::kSystem,
+       [](const R& r, int, int) {
+         return east_north(r.ws.inputs.wind_payload_N,
+                           r.model.params().environment.launch_azimuth_rad)[1];
+       }},
+      {"speed_payload", "m/s", S::kSystem,
+       [](const R& r, int, int) {
+         return r.y.template segment<3>(L::kNq + L::kTranslation).norm();
+       }},
+      {"airspeed_payload", "m/s", S::kSystem,
+       [](const R& r, int, int) {
+         return (r.payload().cg.v_N - r.ws.inputs.wind_payload_N).norm();
+       }},
+      {"speed_parachute", "m/s", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy_body(i).cg.v_N.norm(); }},
+      {"accel_payload_g", "", S::kSystem,
+       [](const R& r, int, int) {
+         const double g = r.model.params().environment.gravity_m_per_s2;
+         return g > 0.0 ? r.ws.udot.template segment<3>(L::kTranslation).norm() / g : 0.0;
+       }},
+      {"swing_payload", "rad", S::kSystem,
+       [](const R& r, int, int) { return swing_angle(r.payload().C_N_B); }},
+      {"swing_parachute", "rad", S::kCanopy,
+       [](const R& r, int i, int) { return swing_angle(r.canopy_body(i).C_N_B); }},
+      {"r_NO1_east", "m", S::kSystem,
+       [](const R& r, int, int) {
+         return east_north(r.payload().cg.r_N, r.model.params().environment.launch_azimuth_rad)[0];
+       }},
+      {"r_NO1_north", "m", S::kSystem,
+       [](const R& r, int, int) {
+         return east_north(r.payload().cg.r_N, r.model.params().environment.launch_azimuth_rad)[1];
+       }},
+      {"r_NO3_east", "m", S::kCanopy,
+       [](const R& r, int i, int) {
+         return east_north(r.canopy_body(i).cg.r_N,
+                           r.model.params().environment.launch_azimuth_rad)[0];
+       }},
+      {"r_NO3_north", "m", S::kCanopy,
+       [](const R& r, int i, int) {
+         return east_north(r.canopy_body(i).cg.r_N,
+                           r.model.params().environment.launch_azimuth_rad)[1];
+       }},
+      // Inflated canopy size (the canopy model's r and h; without it, 0).
+      {"canopy_radius", "m", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).canopy.radius_m; }},
+      {"canopy_height", "m", S::kCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).canopy.height_m; }},
+  };
+  return specs;
+}
+
+namespace detail {
+
+/// Calls f(spec, leg, axis, name) for every column of the specs in output order; name() builds
+/// the column's name (only the header needs it, so rows never build strings).
+template <class L, class F>
+void for_each_column(const system::PrpsModel& model, F&& f) {
+  static constexpr std::array<const char*, 3> kAxes{"x", "y", "z"};
+  for (const ColumnSpec<L>& c : column_specs<L>()) {
+    const auto each_axis = [&](int leg, const auto& prefix) {
+      for (int a = 0; a < 3; ++a) {
+        f(c, leg, a, [&] { return prefix() + "_N_" + kAxes[a]; });
+      }
+    };
+    const auto base = [&] { return std::string(c.name); };
+    switch (c.scope) {
+      case ColumnScope::kSystem:
+        f(c, 0, 0, base);
+        break;
+      case ColumnScope::kSystemAxis:
+        each_axis(0, base);
+        break;
+      case ColumnScope::kCanopy:
+      case ColumnScope::kCanopyAxis:
+        for (int i = 0; i < L::kCanopies; ++i) {
+          const auto named = [&] { return base() + system::canopy_suffix(model, i); };
+          if (c.scope == ColumnScope::kCanopy) {
+            f(c, i, 0, named);
+          } else {
+            each_axis(i, named);
+          }
+        }
+        break;
+      case ColumnScope::kConfluence:
+      case ColumnScope::kConfluenceAxis:
+        if constexpr (L::kConfluence) {
+          const auto named = [&] { return base() + "_confluence"; };
+          if (c.scope == ColumnScope::kConfluence) {
+            f(c, 0, 0, named);
+          } else {
+            each_axis(0, named);
+          }
+        }
+        break;
+    }
+  }
+}
+
+}  // namespace detail
+
+/// Every column of a run of `model` (layout L): t, q, u, then column_specs (SI units; io converts
+/// angles to degrees).
+template <class L>
+std::vector<Column> history_columns_of(const system::PrpsModel& model) {
+  std::vector<Column> c;
+  c.push_back({"t", "s"});
+  const system::StateNames names = system::state_names(model);
+  for (int i = 0; i < L::kNq; ++i) c.push_back({names.q[i], names.q_units[i]});
+  for (int i = 0; i < L::kNu; ++i) c.push_back({names.u[i], names.u_units[i]});
+  detail::for_each_column<L>(model, [&](const ColumnSpec<L>& spec, int, int, const auto& name) {
+    c.push_back({name(), spec.unit});
+  });
+  return c;
+}
+
+/// One history row from a state evaluated into ws (Fill::kAll), with its energy.
+template <class L>
+void fill_row(const RowContext<L>& row, std::vector<double>& out) {
+  std::size_t i = 0;
+  out[i++] = row.t;
+  for (int k = 0; k < L::kNy; ++k) out[i++] = row.y[k];
+  detail::for_each_column<L>(row.model,
+                             [&](const ColumnSpec<L>& spec, int leg, int axis, const auto&) {
+                               out[i++] = spec.value(row, leg, axis);
+                             });
+}
+
+}  // namespace prps::sim

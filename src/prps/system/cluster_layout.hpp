@@ -1,0 +1,150 @@
+#pragma once
+// The recovery system as a tree of bodies (CLUSTERS.md section 1): the payload B1 on a free
+// 6-DoF joint, and N legs, each a riser R_i (universal Y-Z joint plus its extension L_i) and a
+// canopy B3_i (spherical Y-X-Z joint at the riser's far end J2_i). Two attachment forms:
+//   payload:    every leg's riser hangs from its own point r_J1i on B1 (6 + 6N speeds);
+//   confluence: one main riser from B1 to a confluence point, the N legs from its far end
+//               (9 + 6N speeds).
+// The layout is a compile-time constant per (N, form): the Kane core is instantiated for each
+// (multibody/chain.hpp), so every index is a constant and every loop unrolls. One template
+// serves every N; nothing is written out per N.
+//
+// Index order (the same index addresses a coordinate and the speed that drives it):
+//   payload rotations 0..2 | [confluence riser rotations] | per leg: riser Y-Z, canopy Y-X-Z |
+//   payload CG translation (3) | [confluence riser length] | per leg: riser length.
+// For N = 1 in the payload form this is the paper's order (Eqs. 7-8, state_layout.hpp), so the
+// paper's model is this template's first instance, not a separate code path.
+#include <array>
+#include <stdexcept>
+
+#include "prps/multibody/chain.hpp"
+
+namespace prps::system {
+
+/// How the legs hang from the payload (CLUSTERS.md section 1).
+enum class AttachmentForm { kPayload, kConfluence };
+
+/// Largest number of canopies a system may have: every (N, form) up to it is compiled in.
+inline constexpr int kMaxCanopies = 4;
+
+template <int N, AttachmentForm Form>
+struct ClusterLayout {
+  static_assert(N >= 1 && N <= kMaxCanopies, "1 to kMaxCanopies canopies");
+  static constexpr int kCanopies = N;
+  static constexpr AttachmentForm kForm = Form;
+  static constexpr bool kConfluence = Form == AttachmentForm::kConfluence;
+
+  // Bodies: payload, [confluence riser], then riser and canopy of each leg.
+  static constexpr int kPayloadBody = 0;
+  static constexpr int kConfluenceBody = kConfluence ? 1 : -1;
+  static constexpr int kFirstLegBody = kConfluence ? 2 : 1;
+  static constexpr int kNb = kFirstLegBody + 2 * N;
+  static constexpr int riser_body(int leg) { return kFirstLegBody + 2 * leg; }
+  static constexpr int canopy_body(int leg) { return kFirstLegBody + 2 * leg + 1; }
+
+  // Speeds (and coordinates, one each).
+  static constexpr int kPayloadRotation = 0;
+  static constexpr int kConfluenceRotation = kConfluence ? 3 : -1;
+  static constexpr int kFirstLegRotation = kConfluence ? 5 : 3;
+  static constexpr int riser_rotation(int leg) { return kFirstLegRotation + 5 * leg; }
+  static constexpr int canopy_rotation(int leg) { return kFirstLegRotation + 5 * leg + 2; }
+  static constexpr int kTranslation = kFirstLegRotation + 5 * N;
+  static constexpr int kConfluenceExtension = kConfluence ? kTranslation + 3 : -1;
+  static constexpr int kFirstLegExtension = kTranslation + (kConfluence ? 4 : 3);
+  static constexpr int riser_extension(int leg) { return kFirstLegExtension + leg; }
+  static constexpr int kNu = kFirstLegExtension + N;
+  static constexpr int kNq = kNu;
+  static constexpr int kNy = kNq + kNu;
+
+  /// Every riser body's extension coordinate (confluence riser first), in body order.
+  static constexpr int extension_of_body(int body) {
+    if (body == kConfluenceBody) return kConfluenceExtension;
+    return riser_extension((body - kFirstLegBody) / 2);
+  }
+
+  static constexpr std::array<multibody::BodySpec, kNb> bodies() {
+    using multibody::Axis;
+    using multibody::JointSpec;
+    std::array<multibody::BodySpec, kNb> b{};
+    // Payload: free body, attitude N -> B1 by Y, Z, X (Eq. 4); body rates, CG velocity in N.
+    multibody::BodySpec& payload = b[kPayloadBody];
+    payload.joint.kind = JointSpec::Kind::kFree;
+    payload.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 3};
+    payload.joint.angle_index = kPayloadRotation;
+    payload.joint.rate_index = kPayloadRotation;
+    payload.joint.position_index = kTranslation;
+    payload.joint.velocity_index = kTranslation;
+    // A riser: universal joint Y then Z (Eq. 5) at its attachment, CG at L/2 along its X (Eq. 16).
+    const auto riser = [](multibody::BodySpec& r, int rotation, int extension, int parent,
+                          multibody::PointSpec attachment) {
+      r.joint.kind = JointSpec::Kind::kEuler;
+      r.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 2};
+      r.joint.angle_index = rotation;
+      r.joint.rate_index = rotation;
+      r.joint.parent = parent;
+      r.joint.attachment = attachment;
+      r.cg = {extension, Axis::kX, 0.5};
+    };
+    // The legs' joint point: a fixed point of B1 (payload form, offset set per leg), or the far
+    // end of the confluence riser.
+    multibody::PointSpec leg_attachment{};
+    int leg_parent = kPayloadBody;
+    if constexpr (kConfluence) {
+      riser(b[kConfluenceBody], kConfluenceRotation, kConfluenceExtension, kPayloadBody, {});
+      leg_attachment = {kConfluenceExtension, Axis::kX, 1.0};
+      leg_parent = kConfluenceBody;
+    }
+    for (int i = 0; i < N; ++i) {
+      riser(b[riser_body(i)], riser_rotation(i), riser_extension(i), leg_parent, leg_attachment);
+      // Canopy: spherical joint at J2 = J1 + L X_B2, riser -> canopy by Y, X, Z (Eq. 6); its CG
+      // at Lcm along X_B3 (Eq. 17, set per evaluation).
+      multibody::BodySpec& canopy = b[canopy_body(i)];
+      canopy.joint.kind = JointSpec::Kind::kEuler;
+      canopy.joint.rotation = {{Axis::kY, Axis::kX, Axis::kZ}, 3};
+      canopy.joint.angle_index = canopy_rotation(i);
+      canopy.joint.rate_index = canopy_rotation(i);
+      canopy.joint.parent = riser_body(i);
+      canopy.joint.attachment = {riser_extension(i), Axis::kX, 1.0};
+    }
+    return b;
+  }
+
+  static constexpr multibody::ChainTopology<kNu, kNb> kTopology =
+      multibody::make_chain<kNu, kNb>(bodies());
+};
+
+/// Which layout a model has, known at run time (the scenario says it).
+struct LayoutId {
+  int canopies = 1;
+  AttachmentForm form = AttachmentForm::kPayload;
+};
+
+/// Calls f(ClusterLayout<N, Form>{}) for the layout `id`: the one place where a run-time system
+/// description picks its compiled instance. Throws std::invalid_argument outside 1..kMaxCanopies.
+template <class F>
+decltype(auto) dispatch_layout(const LayoutId& id, F&& f) {
+  const auto with_form = [&](auto n) -> decltype(auto) {
+    constexpr int n_canopies = decltype(n)::value;
+    if (id.form == AttachmentForm::kConfluence) {
+      return f(ClusterLayout<n_canopies, AttachmentForm::kConfluence>{});
+    }
+    return f(ClusterLayout<n_canopies, AttachmentForm::kPayload>{});
+  };
+  switch (id.canopies) {
+    case 1:
+      return with_form(std::integral_constant<int, 1>{});
+    case 2:
+      return with_form(std::integral_constant<int, 2>{});
+    case 3:
+      return with_form(std::integral_constant<int, 3>{});
+    case 4:
+      return with_form(std::integral_constant<int, 4>{});
+    default:
+      throw std::invalid_argument("a system has 1 to 4 canopies");
+  }
+}
+
+/// The paper's system (N = 1, payload form).
+using PaperLayout = ClusterLayout<1, AttachmentForm::kPayload>;
+
+}  // namespace prps::system

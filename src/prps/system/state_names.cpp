@@ -1,0 +1,63 @@
+#include "prps/system/state_names.hpp"
+
+namespace prps::system {
+
+std::string canopy_suffix(const PrpsModel& model, int leg) {
+  const LayoutId id = model.layout();
+  if (id.canopies == 1 && id.form == AttachmentForm::kPayload) return "";
+  return "_" + model.leg(leg).name;
+}
+
+StateNames state_names(const PrpsModel& model) {
+  return dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    StateNames n;
+    n.q.resize(L::kNq);
+    n.u.resize(L::kNu);
+    n.q_units.assign(L::kNq, "m");
+    n.u_units.assign(L::kNu, "m/s");
+    n.is_angle.assign(L::kNq, false);
+    // The paper's names (state_layout.hpp) of the leg-level coordinates, with a suffix.
+    const auto name = [&](int index, int paper_index, const std::string& suffix) {
+      n.q[index] = std::string(kQNames[paper_index]) + suffix;
+      n.u[index] = std::string(kUNames[paper_index]) + suffix;
+      if (is_angle(paper_index)) {
+        n.is_angle[index] = true;
+        n.q_units[index] = "rad";
+        n.u_units[index] = "rad/s";
+      }
+    };
+    for (int i = 0; i < 3; ++i) {
+      name(L::kPayloadRotation + i, kThetaPay + i, "");
+      name(L::kTranslation + i, kX0 + i, "");
+    }
+    if constexpr (L::kConfluence) {
+      for (int i = 0; i < 2; ++i) name(L::kConfluenceRotation + i, kThetaRiser + i, "_confluence");
+      name(L::kConfluenceExtension, kLRiser, "_confluence");
+    }
+    for (int leg = 0; leg < L::kCanopies; ++leg) {
+      const std::string s = canopy_suffix(model, leg);
+      for (int i = 0; i < 2; ++i) name(L::riser_rotation(leg) + i, kThetaRiser + i, s);
+      for (int i = 0; i < 3; ++i) name(L::canopy_rotation(leg) + i, kThetaPar + i, s);
+      name(L::riser_extension(leg), kLRiser, s);
+    }
+    return n;
+  });
+}
+
+std::vector<std::string> body_names(const PrpsModel& model) {
+  return dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    std::vector<std::string> names(L::kNb);
+    names[L::kPayloadBody] = "payload";
+    if constexpr (L::kConfluence) names[L::kConfluenceBody] = "riser_confluence";
+    for (int i = 0; i < L::kCanopies; ++i) {
+      const std::string s = canopy_suffix(model, i);
+      names[L::riser_body(i)] = "riser" + s;
+      names[L::canopy_body(i)] = s.empty() ? std::string("parachute") : model.leg(i).name;
+    }
+    return names;
+  });
+}
+
+}  // namespace prps::system

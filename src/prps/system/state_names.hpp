@@ -1,0 +1,30 @@
+#pragma once
+// Names and units of a model's generalized coordinates and speeds, and the suffix that names a
+// canopy's columns, events and keys. The one-canopy system in the payload form keeps the paper's
+// names (state_layout.hpp: theta_riser, L_riser, ...) so every one-canopy file and output reads
+// as before; in a cluster each leg's names carry its canopy's name (theta_riser_main2,
+// L_riser_dot_main2) and the confluence riser's carry "confluence".
+#include <string>
+#include <vector>
+
+#include "prps/system/prps_model.hpp"
+
+namespace prps::system {
+
+struct StateNames {
+  std::vector<std::string> q, u;              // in state order
+  std::vector<std::string> q_units, u_units;  // SI: rad, rad/s, m, m/s
+  std::vector<bool> is_angle;                 // coordinate i (and speed i) is an angle (rate)
+};
+
+/// "" for the one-canopy payload form, "_<name>" otherwise.
+std::string canopy_suffix(const PrpsModel& model, int leg);
+
+/// The names of every coordinate and speed of the model's layout.
+StateNames state_names(const PrpsModel& model);
+
+/// The name of every body in layout order: "payload", "riser", "parachute" for the one-canopy
+/// payload form; otherwise "payload", ["riser_confluence"], then "riser_<name>", "<name>" per leg.
+std::vector<std::string> body_names(const PrpsModel& model);
+
+}  // namespace prps::system

@@ -1,0 +1,102 @@
+#pragma once
+// What a recovery system is made of, validated by io/ and compiled into a PrpsModel: the payload,
+// a list of legs (each a riser and a canopy with its own models), how the legs attach
+// (cluster_layout.hpp), the environment and the options shared by every body.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "prps/math/types.hpp"
+#include "prps/models/aerodynamics.hpp"
+#include "prps/models/atmosphere.hpp"
+#include "prps/models/canopy.hpp"
+#include "prps/models/inflation.hpp"
+#include "prps/models/riser.hpp"
+#include "prps/models/wake.hpp"
+#include "prps/models/wind.hpp"
+#include "prps/system/cluster_layout.hpp"
+
+namespace prps::system {
+
+struct PayloadParams {
+  double mass_kg = 0.0;                    // m1
+  Mat3 inertia_B1_kg_m2 = Mat3::Zero();    // I_B1/O1
+  std::optional<models::AeroParams> aero;  // moment reference at the payload CG; absent: none
+  /// Optional extent, a box in B1 from the CG: attachments must lie inside; reports draw it.
+  std::optional<Vec3> extent_min_B1_m, extent_max_B1_m;
+};
+
+/// One canopy's mass properties and aerodynamics. Without a canopy model the mass properties
+/// are the constant inputs below; with one (`canopy`) they follow the inflation factor and the
+/// air density (Eqs. 17, 35, 37-38) and the constant inputs are unused.
+struct ParachuteParams {
+  double mass_kg = 0.0;                  // m3 = mC + mL: the mass gravity acts on
+  double apparent_mass_kg = 0.0;         // m3A, added to the translational mass only (Eq. 34a)
+  Mat3 inertia_B3_kg_m2 = Mat3::Zero();  // I_B3/O3
+  double cg_distance_m = 0.0;            // Lcm: O3 = J2 + Lcm X_B3 (Eq. 17)
+  std::optional<models::CanopyParams> canopy;  // variable mass properties (MODEL.md section 3)
+  /// Switch (MODEL.md section 3): translational mass m3 + mI + m3A instead of m3 + m3A.
+  bool included_mass_in_translation = false;
+  /// Eq. 33 schedule; absent: f_inf = 1 at all times (the canopy is open from t = 0).
+  std::optional<models::InflationParams> inflation;
+  /// Aerodynamics (Eqs. 30, 39), force and moment reference at J2 + L1 X_B3; absent: none.
+  std::optional<models::AeroParams> aero;
+  /// L1: J2 to the aerodynamic reference point along X_B3 (the canopy model's L1 when present).
+  double reference_distance_m = 93.0;
+};
+
+/// Deployment (MODEL.md section 4): the slack riser pays out from the payload and its mass moves
+/// at mdot = lambda Ldot while L < L0, loading the canopy with F_GT and the payload with F_ME,
+/// M_ME (Eqs. 28-29).
+struct DeploymentParams {
+  bool enabled = false;
+  double mass_per_length_kg_per_m = 0.0;  // lambda (default m2/L0)
+};
+
+/// One leg of the system: a riser and the canopy at its far end.
+struct LegParams {
+  std::string name = "parachute";  // names its columns, events and Monte Carlo keys
+  /// Payload form: the riser's attachment J1 on B1, from the payload CG. Confluence form: unused
+  /// (the legs start at the confluence point).
+  Vec3 r_J1_O1_B1_m = Vec3::Zero();
+  models::RiserParams riser;
+  ParachuteParams parachute;
+  DeploymentParams deployment;
+};
+
+/// The main riser of the confluence form, from B1 to the confluence point.
+struct ConfluenceParams {
+  Vec3 r_J1_O1_B1_m = Vec3::Zero();  // its attachment on B1, from the payload CG
+  models::RiserParams riser;
+};
+
+struct EnvironmentParams {
+  double gravity_m_per_s2 = 9.80665;
+  models::AtmosphereKind atmosphere = models::AtmosphereKind::kNone;
+  models::TropicalAtmosphereParams tropical;         // for kIndianTropical
+  std::optional<double> constant_density_kg_per_m3;  // uniform air (overrides `atmosphere`)
+  std::vector<models::WindPoint> wind;               // empty: calm
+  double launch_azimuth_rad = 0.0;                   // psi_L (MODEL.md section 1)
+};
+
+/// Options of the aerodynamic models shared by every body (MODEL.md section 4).
+struct AeroOptions {
+  /// Option: air-relative velocity at the reference point instead of the CG.
+  bool velocity_at_reference_point = false;
+  /// Switch: the payload's force factor is f_inf too (default 1; the first canopy's f_inf).
+  bool inflation_factor_on_payload = false;
+  /// Forebody wake of the payload on each canopy's dynamic pressure (Eqs. 31-32); absent: off.
+  std::optional<models::WakeParams> wake;
+};
+
+struct PrpsParams {
+  PayloadParams payload;
+  /// The legs, one per canopy (1 to kMaxCanopies), in the order of the state layout.
+  std::vector<LegParams> legs = std::vector<LegParams>(1);
+  AttachmentForm attachment = AttachmentForm::kPayload;
+  ConfluenceParams confluence;  // confluence form only
+  EnvironmentParams environment;
+  AeroOptions aero;
+};
+
+}  // namespace prps::system

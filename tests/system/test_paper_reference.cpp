@@ -1,0 +1,133 @@
+// The one-canopy gate of the cluster rebuild (issue 12): the paper's system through the rebuilt
+// system layer against the code it replaced (commit c790a07, data from
+// tools/make_paper_reference.py).
+//
+// Equations of motion: qdot, udot and the riser tension at states spread over both paper runs
+// (deployment, line stretch, reefed and disreefed inflation, descent) equal the old code's to
+// 1e-12 relative. Histories: srb_validation to 1e-12 over the whole run. end_to_end to 1e-12
+// until its first line stretch; after it the two builds differ by their floating-point
+// contraction (the same sums fused into different FMAs, ~1e-16 per evaluation), which the
+// tension-only riser snapping taut amplifies (a grazing second line stretch moves by ~1e-9 s),
+// so the whole run is held to 1e-5 of each column's range (docs/validation.md, "Clusters").
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "prps/io/output_files.hpp"
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace prps::system {
+namespace {
+
+std::string data_file(const std::string& name) {
+  return std::string(PRPS_SOURCE_DIR) + "/tests/data/paper_reference/" + name;
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+};
+
+Table read_csv(const std::string& path) {
+  std::ifstream in(path);
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) t.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(r, cell, ',');) row.push_back(std::stod(cell));
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+io::Scenario paper_case(const std::string& name) {
+  return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+}
+
+// Largest |new - old| / (range of the column) over the reference rows with t < t_max, and the
+// column where it occurs.
+std::pair<double, std::string> history_difference(const std::string& name, double t_max) {
+  const Table ref = read_csv(data_file(name + ".csv"));
+  const io::Scenario sc = paper_case(name);
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  const auto& cols = r.history.columns();
+  EXPECT_EQ(r.history.rows(), (ref.rows.size() - 1) * 10 + 1 + (r.history.rows() - 1) % 10);
+  std::pair<double, std::string> worst{0.0, ""};
+  for (std::size_t j = 0; j < ref.header.size(); ++j) {
+    std::size_t k = cols.size();
+    for (std::size_t c = 0; c < cols.size(); ++c) {
+      if (io::output_column_name(cols[c]) == ref.header[j]) k = c;
+    }
+    EXPECT_LT(k, cols.size()) << "column " << ref.header[j] << " is gone";
+    if (k == cols.size()) continue;
+    double range = 0.0;
+    for (const auto& row : ref.rows) range = std::max(range, std::abs(row[j]));
+    if (range == 0.0) range = 1.0;
+    const double scale = io::output_column_scale(cols[k]);
+    for (std::size_t i = 0; i < ref.rows.size() && ref.rows[i][0] < t_max; ++i) {
+      const double d = std::abs(r.history.at(10 * i, k) * scale - ref.rows[i][j]) / range;
+      if (d > worst.first) worst = {d, ref.header[j]};
+    }
+  }
+  return worst;
+}
+
+TEST(PaperReference, SrbValidationHistoryEqualsTheOldCode) {
+  const auto [d, column] = history_difference("srb_validation", 1e9);
+  EXPECT_LE(d, 1e-12) << column;
+}
+
+TEST(PaperReference, EndToEndHistoryEqualsTheOldCodeUntilLineStretch) {
+  const auto [d, column] = history_difference("end_to_end", 1.28);
+  EXPECT_LE(d, 1e-12) << column;
+  const auto [d_all, column_all] = history_difference("end_to_end", 1e9);
+  EXPECT_LE(d_all, 1e-5) << column_all;
+}
+
+class PaperEom : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaperEom, EquationsOfMotionEqualTheOldCode) {
+  const std::string name = GetParam();
+  std::ifstream in(data_file(name + "_eom.json"));
+  const nlohmann::json ref = nlohmann::json::parse(in);
+  const io::Scenario sc = paper_case(name);
+  const PrpsModel model(sc.params);
+  Workspace ws;
+  const auto relative = [](const auto& a, const std::vector<double>& b) {
+    double norm = 0.0, diff = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      norm = std::max(norm, std::abs(b[i]));
+      diff = std::max(diff, std::abs(a[static_cast<int>(i)] - b[i]));
+    }
+    return diff / std::max(norm, 1e-300);
+  };
+  ASSERT_GE(ref.at("states").size(), 10u);
+  for (const auto& s : ref.at("states")) {
+    const std::vector<double> q = s.at("q"), u = s.at("u");
+    evaluate(model, s.at("t").get<double>(), QVec(q.data()), UVec(u.data()), ws);
+    EXPECT_LE(relative(ws.qdot, s.at("qdot").get<std::vector<double>>()), 1e-12)
+        << "t = " << s.at("t");
+    EXPECT_LE(relative(ws.udot, s.at("udot").get<std::vector<double>>()), 1e-12)
+        << "t = " << s.at("t");
+    const double tension = s.at("riser_tension_N");
+    EXPECT_NEAR(ws.riser_tension_N[0], tension, 1e-12 * std::max(std::abs(tension), 1.0));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, PaperEom, ::testing::Values("srb_validation", "end_to_end"));
+
+}  // namespace
+}  // namespace prps::system
