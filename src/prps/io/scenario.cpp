@@ -95,6 +95,9 @@ models::AeroParams read_aero(TableReader t, const models::AeroCoefficients& tabl
   // alpha_T never exceeds 180 deg, so a limit there would never hold the fits (MODEL.md 4).
   a.alpha_limit_rad =
       kDegToRad * t.number_or("alpha_limit_deg", 35.0, "deg", {0.0, 180.0, false, false});
+  a.zero_alpha_fade_rad =
+      kDegToRad * t.number_or("zero_alpha_fade_deg", 0.0, "deg",
+                              {0.0, a.alpha_limit_rad * kRadToDeg, true, false});
   t.finish();
   return a;
 }

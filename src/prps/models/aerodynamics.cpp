@@ -68,6 +68,10 @@ void validate(const AeroParams& params) {
   if (!(params.alpha_limit_rad > 0.0 && params.alpha_limit_rad < kPi)) {
     throw std::invalid_argument("aerodynamics: alpha_limit_rad must be in (0, pi)");
   }
+  if (!(params.zero_alpha_fade_rad >= 0.0 && params.zero_alpha_fade_rad < params.alpha_limit_rad)) {
+    throw std::invalid_argument(
+        "aerodynamics: zero_alpha_fade_rad must be in [0, alpha_limit_rad)");
+  }
   require_finite(params.coefficients.axial, "axial");
   require_finite(params.coefficients.normal, "normal");
   require_finite(params.coefficients.pitch_moment, "pitch_moment");
@@ -89,6 +93,11 @@ AeroLoads aero_loads(const AeroParams& params, const AeroInput& input) {
   out.c_axial = params.coefficients.axial(alpha);
   out.c_normal = params.coefficients.normal(alpha);
   out.c_pitch_moment = params.coefficients.pitch_moment(alpha);
+  if (alpha < params.zero_alpha_fade_rad) {
+    const double fade = 1.0 - alpha / params.zero_alpha_fade_rad;
+    out.c_normal -= params.coefficients.normal.p[0] * fade;
+    out.c_pitch_moment -= params.coefficients.pitch_moment.p[0] * fade;
+  }
 
   // Eq. 30: force along x and against the cross-flow, moment about x × c.
   out.dynamic_pressure_Pa =

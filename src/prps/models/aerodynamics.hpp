@@ -43,6 +43,13 @@ struct AeroParams {
   /// Above this total angle of attack the coefficients are held at their value at the limit
   /// (Table 3's fits are only credible for α_T ≲ 30°; MODEL.md default 35°).
   double alpha_limit_rad = 35.0 * kDegToRad;
+  /// Below this total angle of attack the constant terms of the normal-force and moment fits are
+  /// faded out linearly, C(α) − C(0)(1 − α/α_s), so both vanish at α = 0 as they must for an
+  /// axisymmetric body (Table 3's one-sided fits do not: the SRB's C_PM(0) = −0.19). Without it
+  /// the moment at α = 0 has a magnitude but no direction, and a body hanging straight (a payload
+  /// under a symmetric cluster) chatters about α = 0 at micro-second steps. 0 (default): the fits
+  /// as printed (the paper's cases never sit at α = 0).
+  double zero_alpha_fade_rad = 0.0;
 };
 
 /// SRB of the validation case: Table 3 fits, S = π(3.7084/2)² m², L = 3.7084 m (MODEL.md,

@@ -1,0 +1,274 @@
+// The cluster system (issue 12, CLUSTERS.md sections 1-2): every layout builds and runs, and the
+// physics invariants hold for N canopies in both attachment forms: energy without damping and
+// air, angular momentum about the system CG, symmetry of a symmetric release, the terminal
+// descent speed of identical canopies.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "cluster_support.hpp"
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
+#include "prps/system/state_names.hpp"
+
+namespace prps::system {
+namespace {
+
+using test::cluster_scenario;
+using test::ClusterOptions;
+
+sim::RunResult run(const io::Scenario& sc) {
+  const PrpsModel model(sc.params);
+  return sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+}
+
+// Largest |E - E0| / E_kinetic,0 over a run's rows.
+double energy_drift(const sim::RunResult& r) {
+  const auto& h = r.history;
+  const std::size_t ke = h.index("energy_kinetic"), pe = h.index("energy_potential");
+  const double e0 = h.at(0, ke) + h.at(0, pe), scale = h.at(0, ke);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    worst = std::max(worst, std::abs(h.at(i, ke) + h.at(i, pe) - e0) / scale);
+  }
+  return worst;
+}
+
+TEST(ClusterLayouts, EveryLayoutParsesAndNamesItsState) {
+  for (int n = 1; n <= kMaxCanopies; ++n) {
+    for (bool confluence : {false, true}) {
+      ClusterOptions o;
+      o.canopies = n;
+      o.confluence = confluence;
+      o.end_time_s = 0.5;
+      const io::Scenario sc = cluster_scenario(o);
+      const PrpsModel model(sc.params);
+      const int nu = 6 * n + (confluence ? 9 : 6);
+      EXPECT_EQ(sc.q0.size(), nu);
+      const StateNames names = state_names(model);
+      ASSERT_EQ(static_cast<int>(names.u.size()), nu);
+      EXPECT_EQ(names.q[0], "theta_pay");
+      if (n > 1 || confluence) {
+        EXPECT_EQ(names.q.back(), fmt::format("L_riser_main{}", n));
+        EXPECT_EQ(names.u.back(), fmt::format("L_riser_dot_main{}", n));
+      }
+      const sim::RunResult r = run(sc);
+      EXPECT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+      EXPECT_NO_THROW(static_cast<void>(r.history.index(
+          n > 1 || confluence ? fmt::format("riser_tension_main{}", n) : "riser_tension")));
+      if (confluence) {
+        EXPECT_NO_THROW(static_cast<void>(r.history.index("riser_tension_confluence")));
+      }
+    }
+  }
+}
+
+// Vacuum, no damping, massless risers (as the paper's validation case): gravity and the springs
+// are the only forces, so E is constant over 100 s.
+TEST(ClusterDynamics, EnergyIsConservedWithoutDamping) {
+  ClusterOptions o;
+  o.canopies = 3;
+  o.riser_mass_kg = 1e-6;
+  o.end_time_s = 100.0;
+  const sim::RunResult r = run(cluster_scenario(o));
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const double drift = energy_drift(r);
+  RecordProperty("energy_drift", fmt::format("{:.3e}", drift));
+  EXPECT_LT(drift, 1e-9);
+  EXPECT_NEAR(r.t_final_s, 100.0, 1e-9);
+}
+
+// With massive risers the Kane variable-mass term -Idot w of a lengthening riser (MODEL.md 2)
+// takes energy out at the rate 1/2 w.Idot w (d/dt 1/2 u^T M u = u^T F - 1/2 w^T Idot w), so
+// E + integral of that rate is constant: integrated with the state, to check both forms
+// (the confluence form's direct generalized spring forces would do work if they were wrong).
+template <class L>
+double energy_balance_drift(const io::Scenario& sc, double t_end) {
+  constexpr int NY = L::kNy;
+  const PrpsModel model(sc.params);
+  WorkspaceOf<L> ws, wo;
+  Vec<NY + 1> y0;
+  y0 << sc.q0, sc.u0, 0.0;
+  const auto riser_power = [](const WorkspaceOf<L>& w) {
+    double p = 0.0;
+    for (int k = 0; k < L::kNb; ++k) {
+      const Vec3& omega = w.kin[k].w_NB_B;
+      p += 0.5 * omega.dot(w.inertia[k].inertia_rate_B * omega);
+    }
+    return p;
+  };
+  auto rhs = [&](double t, const Vec<NY + 1>& y, Vec<NY + 1>& dy) {
+    Vec<NY> dy_state;
+    derivatives<L>(model, t, y.template head<NY>(), dy_state, ws);
+    dy << dy_state, riser_power(ws);
+  };
+  double e0 = 0.0, scale = 0.0, worst = 0.0;
+  auto observer = [&](double t, const Vec<NY + 1>& y) {
+    evaluate<L>(model, t, y.template head<L::kNq>(), y.template segment<L::kNu>(L::kNq), wo);
+    const double e = energy<L>(model, y.template segment<L::kNu>(L::kNq), wo).total() + y[NY];
+    if (t == 0.0) {
+      e0 = e;
+      scale = energy<L>(model, y.template segment<L::kNu>(L::kNq), wo).kinetic_J;
+    }
+    worst = std::max(worst, std::abs(e - e0) / scale);
+    return true;
+  };
+  sim::IntegratorSettings s = sc.integrator;
+  s.rel_tol = s.abs_tol = 1e-11;
+  const auto r = sim::integrate(rhs, 0.0, y0, t_end, s, {}, 0.05, observer);
+  EXPECT_EQ(r.reason, sim::StopReason::kEndTime) << r.message;
+  return worst;
+}
+
+TEST(ClusterDynamics, EnergyBalanceWithMassiveRisersInBothForms) {
+  ClusterOptions o;
+  o.canopies = 3;
+  const double payload =
+      energy_balance_drift<ClusterLayout<3, AttachmentForm::kPayload>>(cluster_scenario(o), 20.0);
+  o.confluence = true;
+  const double confluence = energy_balance_drift<ClusterLayout<3, AttachmentForm::kConfluence>>(
+      cluster_scenario(o), 20.0);
+  RecordProperty("drift_payload", fmt::format("{:.3e}", payload));
+  RecordProperty("drift_confluence", fmt::format("{:.3e}", confluence));
+  EXPECT_LT(payload, 1e-9);
+  EXPECT_LT(confluence, 1e-9);
+}
+
+// With the dampers on the energy falls and never rises (the dampers only dissipate).
+TEST(ClusterDynamics, DampersOnlyDissipate) {
+  ClusterOptions o;
+  o.canopies = 3;
+  o.confluence = true;
+  o.damping = true;
+  o.end_time_s = 5.0;
+  const sim::RunResult r = run(cluster_scenario(o));
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const auto& h = r.history;
+  const std::size_t ke = h.index("energy_kinetic"), pe = h.index("energy_potential");
+  for (std::size_t i = 1; i < h.rows(); ++i) {
+    EXPECT_LE(h.at(i, ke) + h.at(i, pe), h.at(i - 1, ke) + h.at(i - 1, pe) + 1e-6);
+  }
+  EXPECT_LT(h.at(h.rows() - 1, ke) + h.at(h.rows() - 1, pe), h.at(0, ke) + h.at(0, pe) - 1.0);
+}
+
+// Internal forces only (springs and dampers, uniform gravity): the angular momentum about the
+// system CG is constant and the linear momentum changes by the weight alone.
+template <class L>
+void check_momentum(const io::Scenario& sc) {
+  const PrpsModel model(sc.params);
+  WorkspaceOf<L> ws, wo;
+  sim::IntegratorSettings s = sc.integrator;
+  s.rel_tol = s.abs_tol = 1e-11;
+  Vec<L::kNy> y0;
+  y0 << sc.q0, sc.u0;
+  evaluate<L>(model, 0.0, y0.template head<L::kNq>(), y0.template tail<L::kNu>(), ws);
+  const Momentum m0 = momentum<L>(ws);
+  double mass = 0.0;
+  for (int k = 0; k < L::kNb; ++k) mass -= model.weight_N(k).x();
+  double worst = 0.0;
+  auto rhs = [&](double t, const Vec<L::kNy>& y, Vec<L::kNy>& dy) {
+    derivatives<L>(model, t, y, dy, ws);
+  };
+  auto observer = [&](double t, const Vec<L::kNy>& y) {
+    evaluate<L>(model, t, y.template head<L::kNq>(), y.template tail<L::kNu>(), wo);
+    const Momentum m = momentum<L>(wo);
+    worst = std::max(worst, (m.angular_about_cm_N - m0.angular_about_cm_N).norm() /
+                                m0.angular_about_cm_N.norm());
+    EXPECT_LT((m.linear_N - m0.linear_N - Vec3(-mass * t, 0, 0)).norm(), 1e-7 * m0.linear_N.norm());
+    return true;
+  };
+  const auto r = sim::integrate(rhs, 0.0, y0, 10.0, s, {}, 0.1, observer);
+  ASSERT_EQ(r.reason, sim::StopReason::kEndTime) << r.message;
+  EXPECT_GT(m0.angular_about_cm_N.norm(), 1e5);
+  EXPECT_LT(worst, 1e-7);
+}
+
+TEST(ClusterDynamics, AngularMomentumAboutTheSystemCgIsConserved) {
+  ClusterOptions o;
+  o.damping = true;
+  check_momentum<ClusterLayout<3, AttachmentForm::kPayload>>(cluster_scenario(o));
+  o.confluence = true;
+  check_momentum<ClusterLayout<3, AttachmentForm::kConfluence>>(cluster_scenario(o));
+}
+
+// Three identical legs spread evenly, released straight in air with aerodynamics on: the
+// configuration is invariant under a 120 deg turn about X_N, so canopy i + 1 is canopy i turned.
+TEST(ClusterDynamics, SymmetricReleaseStaysSymmetric) {
+  for (bool confluence : {false, true}) {
+    ClusterOptions o;
+    o.canopies = 3;
+    o.confluence = confluence;
+    o.symmetric = true;
+    o.vacuum = false;
+    o.density = 1.0;
+    o.damping = true;
+    o.end_time_s = 10.0;
+    // The legs' joint angles differ (each leg is its own Euler parametrization), so their
+    // integration errors differ: the tolerance is set well below the symmetry bound.
+    io::Scenario sc = cluster_scenario(o);
+    sc.integrator.rel_tol = sc.integrator.abs_tol = 1e-12;
+    const sim::RunResult r = run(sc);
+    ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+    const auto& h = r.history;
+    const Eigen::AngleAxisd turn(2.0 * std::numbers::pi / 3.0, Vec3::UnitX());
+    double worst = 0.0, moved = 0.0;
+    const auto point = [&](std::size_t row, const std::string& name) {
+      return Vec3(h.at(row, h.index(name + "_N_x")), h.at(row, h.index(name + "_N_y")),
+                  h.at(row, h.index(name + "_N_z")));
+    };
+    for (std::size_t i = 0; i < h.rows(); ++i) {
+      const Vec3 o1 = point(i, "r_NO1");
+      for (int c = 0; c < 3; ++c) {
+        const Vec3 a = point(i, fmt::format("r_NO3_main{}", c + 1)) - o1;
+        const Vec3 b = point(i, fmt::format("r_NO3_main{}", (c + 1) % 3 + 1)) - o1;
+        worst = std::max(worst, (turn * a - b).norm() / a.norm());
+      }
+      moved = std::max(
+          moved,
+          (point(i, "r_NO3_main1") - point(0, "r_NO3_main1") - (o1 - point(0, "r_NO1"))).norm());
+    }
+    EXPECT_GT(moved, 0.1) << "the canopies move relative to the payload";
+    EXPECT_LT(worst, 1e-10) << (confluence ? "confluence" : "payload");
+    // The payload stays on the axis of symmetry.
+    EXPECT_LT(std::abs(h.at(h.rows() - 1, h.index("r_NO1_N_y"))), 1e-8);
+  }
+}
+
+// Identical canopies hanging straight in uniform air reach the terminal speed where the weight
+// equals the drag of the payload and the N canopies at zero angle of attack.
+TEST(ClusterDynamics, IdenticalCanopiesDescendAtWeightOverTotalDrag) {
+  for (int n : {2, 3}) {
+    ClusterOptions o;
+    o.canopies = n;
+    o.symmetric = true;
+    o.spread_deg = 0.0;
+    o.vacuum = false;
+    o.density = 1.0;
+    o.damping = true;
+    o.end_time_s = 60.0;
+    io::Scenario sc = cluster_scenario(o);
+    const sim::RunResult r = run(sc);
+    ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+    const PrpsParams& p = sc.params;
+    double weight = p.payload.mass_kg,
+           drag = p.payload.aero->coefficients.axial(0.0) * p.payload.aero->ref_area_m2;
+    for (const LegParams& leg : p.legs) {
+      weight += leg.riser.mass_kg + leg.parachute.mass_kg;
+      drag += leg.parachute.aero->coefficients.axial(0.0) * leg.parachute.aero->ref_area_m2;
+    }
+    weight *= p.environment.gravity_m_per_s2;
+    const double v_terminal = std::sqrt(2.0 * weight / (1.0 * drag));
+    const std::vector<std::string> u = state_names(PrpsModel(p)).u;
+    const auto vx0 = std::find(u.begin(), u.end(), "vx0") - u.begin();
+    EXPECT_NEAR(-r.u_final[vx0], v_terminal, 0.005 * v_terminal) << n << " canopies";
+  }
+}
+
+}  // namespace
+}  // namespace prps::system
