@@ -21,6 +21,8 @@ struct ClusterOptions {
   double end_time_s = 10.0;
   double spread_deg = 12.0;  // initial outward tilt of every leg
   double riser_mass_kg = 14.594;
+  bool contact = false;  // canopy contact, spheres of contact_radius_m times f_inf
+  double contact_radius_m = 14.04;
   std::string extra;  // appended TOML
 };
 
@@ -99,7 +101,8 @@ theta_riser_deg = {}
                  dz = std::sin(a) * std::sin(phase);
     const double psi = std::asin(dy) * 180.0 / 3.14159265358979323846;
     const double theta = std::atan2(-dz, dx) * 180.0 / 3.14159265358979323846;
-    s += fmt::format(R"(
+    s +=
+        fmt::format(R"(
 [[canopy]]
 name = "main{}"
 {}
@@ -123,11 +126,12 @@ psi_par_deg = {}
 theta_riser_dot_deg_per_s = {}
 psi_par_dot_deg_per_s = {}
 )",
-                     i + 1, o.confluence ? "" : fmt::format("attachment_m = [25.0, {}, {}]", y, z),
-                     o.vacuum ? "" : "reference_point_distance_m = 93.0", o.riser_mass_kg, damping,
-                     theta, psi, o.symmetric ? 0.0 : 3.0 + i, o.symmetric ? 0.0 : -1.0 * i,
-                     o.symmetric ? 0.0 : 10.0 * i, o.symmetric ? 0.0 : 2.0 - i,
-                     o.symmetric ? 0.0 : 5.0 * i);
+                    i + 1, o.confluence ? "" : fmt::format("attachment_m = [25.0, {}, {}]", y, z),
+                    std::string(o.vacuum ? "" : "reference_point_distance_m = 93.0\n") +
+                        (o.contact ? fmt::format("contact_radius_m = {}", o.contact_radius_m) : ""),
+                    o.riser_mass_kg, damping, theta, psi, o.symmetric ? 0.0 : 3.0 + i,
+                    o.symmetric ? 0.0 : -1.0 * i, o.symmetric ? 0.0 : 10.0 * i,
+                    o.symmetric ? 0.0 : 2.0 - i, o.symmetric ? 0.0 : 5.0 * i);
     if (!o.vacuum) {
       s += R"(
 [canopy.aero]
@@ -138,6 +142,7 @@ zero_alpha_fade_deg = 2.0
 )";
     }
   }
+  if (!o.contact) s += "\n[contact]\nenabled = false\n";
   return s + o.extra;
 }
 

@@ -2,6 +2,7 @@
 // physics invariants hold for N canopies in both attachment forms: energy without damping and
 // air, angular momentum about the system CG, symmetry of a symmetric release, the terminal
 // descent speed of identical canopies.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -268,6 +269,67 @@ TEST(ClusterDynamics, IdenticalCanopiesDescendAtWeightOverTotalDrag) {
     const auto vx0 = std::find(u.begin(), u.end(), "vx0") - u.begin();
     EXPECT_NEAR(-r.u_final[vx0], v_terminal, 0.005 * v_terminal) << n << " canopies";
   }
+}
+
+}  // namespace
+}  // namespace prps::system
+
+namespace prps::system {
+namespace {
+
+// Contact forces are internal and central (along the line of centres, at the centres): with the
+// canopies colliding in still air without aerodynamics the angular momentum about the system CG
+// is constant and the linear momentum changes by the weight alone.
+TEST(ClusterContact, ContactConservesMomentum) {
+  ClusterOptions o;
+  o.canopies = 3;
+  o.density = 1.0;  // air for the contact pressure, no aerodynamic tables
+  o.contact = true;
+  o.contact_radius_m = 12.0;  // large spheres, so the swinging canopies touch
+  o.damping = true;
+  const io::Scenario sc = cluster_scenario(o);
+  const sim::RunResult r = run(sc);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const std::size_t pairs = r.history.index("contact_pairs");
+  double touching = 0.0;
+  for (std::size_t i = 0; i < r.history.rows(); ++i) touching += r.history.at(i, pairs);
+  EXPECT_GT(touching, 0.0) << "the canopies must touch for this test to mean anything";
+  check_momentum<ClusterLayout<3, AttachmentForm::kPayload>>(sc);
+}
+
+TEST(ClusterContact, OverlappingCanopiesAtTheStartAreRejected) {
+  ClusterOptions o;
+  o.canopies = 2;
+  o.contact = true;
+  o.spread_deg = 1.0;
+  try {
+    static_cast<void>(cluster_scenario(o));
+    FAIL() << "expected a ScenarioError";
+  } catch (const io::ScenarioError& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("overlap at t = 0"));
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("'contact'"));
+  }
+}
+
+// The reference case: the lead canopy (no lag) takes the highest opening load (Knacke on
+// Apollo's mains: the leading canopy grows and crowds the lagging ones), the canopies fly out
+// and touch, and the cluster shares its load evenly in steady descent.
+TEST(ClusterReference, SrbThreeMainsLeadCanopyTakesThePeakLoad) {
+  const io::Scenario sc =
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_three_mains.toml");
+  const sim::RunResult r = run(sc);
+  ASSERT_EQ(r.status, sim::RunStatus::kGround) << r.message;
+  const auto& c = r.metrics.canopies;
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_GT(c[0].peak_riser_tension_N, 1.05 * c[1].peak_riser_tension_N);
+  EXPECT_GT(c[1].peak_riser_tension_N, c[2].peak_riser_tension_N);
+  const auto& h = r.history;
+  const std::size_t last = h.rows() - 1;
+  for (int i = 1; i <= 3; ++i) {
+    EXPECT_NEAR(h.at(last, h.index(fmt::format("load_share_main{}", i))), 1.0 / 3.0, 0.02);
+    EXPECT_GT(h.at(last, h.index(fmt::format("flyout_main{}", i))), 5.0 * kDegToRad);
+  }
+  EXPECT_LT(h.at(last, h.index("cluster_load_factor")), 1.05);
 }
 
 }  // namespace

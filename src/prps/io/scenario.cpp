@@ -207,6 +207,10 @@ void read_parachute(TableReader& t, std::string_view canopy_table, system::Parac
     p.inertia_B3_kg_m2 = t.inertia("inertia_kg_m2");
     p.cg_distance_m = t.number("cg_distance_m", "m", Range::non_negative());
   }
+  if (t.has("contact_radius_m")) {
+    if (p.canopy) t.fail("contact_radius_m", "not allowed with a canopy model (it has a radius)");
+    p.contact_radius_m = t.number("contact_radius_m", "m", Range::positive());
+  }
   if (t.has("inflation")) read_inflation(t.table("inflation"), p);
   if (t.has("aero")) {
     p.aero = read_aero(t.table("aero"), models::parachute_coefficients_table3());
@@ -504,6 +508,51 @@ void read_cluster(TableReader& root, Scenario& sc) {
   });
 }
 
+// Canopy-canopy contact of a cluster (CLUSTERS.md section 2): on by default with two or more
+// canopies; the canopies must not overlap at t = 0.
+void read_contact(TableReader& root, Scenario& sc) {
+  system::ContactOptions& c = sc.params.contact;
+  const bool cluster = sc.params.legs.size() > 1;
+  if (!cluster) {
+    if (root.has("contact")) root.fail("contact", "contact needs two or more [[canopy]] sections");
+    return;
+  }
+  TableReader t = root.table_or_empty("contact");
+  c.enabled = t.boolean_or("enabled", true);
+  c.law.pressure_coefficient =
+      t.number_or("pressure_coefficient", c.law.pressure_coefficient, "", Range::positive());
+  c.law.damping_ratio =
+      t.number_or("damping_ratio", c.law.damping_ratio, "", Range::non_negative());
+  c.law.drag_loss = t.number_or("drag_loss", c.law.drag_loss, "", Range::closed(0.0, 1.0));
+  t.finish();
+  if (!c.enabled) return;
+  for (std::size_t i = 0; i < sc.params.legs.size(); ++i) {
+    const system::LegParams& leg = sc.params.legs[i];
+    if (!leg.parachute.canopy && !(leg.parachute.contact_radius_m > 0.0)) {
+      root.fail("contact", fmt::format("canopy '{}' has no size for the contact model: give it a "
+                                       "[canopy.geometry] or contact_radius_m, or set [contact] "
+                                       "enabled = false",
+                                       leg.name));
+    }
+  }
+  // The contact spheres at t = 0.
+  const system::PrpsModel model(sc.params);
+  system::dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    system::WorkspaceOf<L> ws;
+    const Vec<L::kNq> q = sc.q0;
+    const Vec<L::kNu> u = sc.u0;
+    system::prepare<L>(model, 0.0, q, u, ws);
+    if (ws.inputs.contact_pairs > 0) {
+      root.fail("contact",
+                fmt::format("{} pair(s) of canopies overlap at t = 0 (smallest gap {:.3f} "
+                            "m between contact spheres): spread the legs' initial "
+                            "angles or set [contact] enabled = false",
+                            ws.inputs.contact_pairs, ws.inputs.min_contact_gap_m));
+    }
+  });
+}
+
 }  // namespace
 
 Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
@@ -531,6 +580,7 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   }
   read_aero_options(root.table_or_empty("aero"), sc.params.aero);
   read_wake(root.table_or_empty("wake"), sc.params.aero);
+  read_contact(root, sc);
   read_integrator(root.table_or_empty("integrator"), sc.integrator);
   read_run(root.table("run"), sc.run, sc.integrator);
   root.finish();

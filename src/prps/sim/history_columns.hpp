@@ -4,6 +4,7 @@
 // the two cannot disagree. A per-canopy column carries the canopy's suffix
 // (system/state_names.hpp): `riser_tension_main2`, `r_NO3_main2_N_x`; the one-canopy payload form
 // keeps the paper's names.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -53,7 +54,39 @@ enum class ColumnScope {
   kSystemAxis,  // once per axis: "<name>_N_<axis>"
   kConfluence,  // once, confluence form only, "<name>_confluence"
   kConfluenceAxis,
+  kCluster,        // once, two or more canopies only
+  kClusterCanopy,  // once per canopy, two or more canopies only
 };
+
+namespace detail {
+
+/// Fly-out angle of canopy i (CLUSTERS.md section 5): between the line from the cluster's apex
+/// (the confluence point, or the centroid of the attachments J1) to its vent (taken at the
+/// canopy's reference point J2 + L1 X_B3) and the cluster axis (the unit sum of the riser
+/// tension vectors; the vertical while every riser is slack).
+template <class L>
+double flyout_angle(const system::PrpsModel& model, const system::WorkspaceOf<L>& ws, int i) {
+  Vec3 apex = Vec3::Zero(), axis = Vec3::Zero();
+  for (int k = 0; k < L::kCanopies; ++k) {
+    apex += ws.kin[L::riser_body(k)].origin.r_N / L::kCanopies;
+    axis += ws.riser_tension_N[k] * ws.kin[L::riser_body(k)].C_N_B.col(0);
+  }
+  if (!(axis.norm() > 0.0)) axis = Vec3::UnitX();
+  const auto& b3 = ws.kin[L::canopy_body(i)];
+  const Vec3 vent = b3.origin.r_N + model.leg(i).parachute.reference_distance_m * b3.C_N_B.col(0);
+  const Vec3 line = vent - apex;
+  return std::atan2(line.cross(axis).norm(), line.dot(axis));
+}
+
+/// Sum of the leg tensions, the load-share denominator (0 while every leg is slack).
+template <class L>
+double total_leg_tension(const system::WorkspaceOf<L>& ws) {
+  double sum = 0.0;
+  for (int k = 0; k < L::kCanopies; ++k) sum += ws.riser_tension_N[k];
+  return sum;
+}
+
+}  // namespace detail
 
 /// One column spec: `value(row, leg, axis)` reads it (leg and axis unused where they do not apply).
 template <class L>
@@ -196,6 +229,38 @@ const std::vector<ColumnSpec<L>>& column_specs() {
          return east_north(r.canopy_body(i).cg.r_N,
                            r.model.params().environment.launch_azimuth_rad)[1];
        }},
+      // Rate of descent and its standard-sea-level value ROD_SL = V sqrt(rho / 1.225)
+      // (CLUSTERS.md section 5, Ray: CPAS rate of descent), at the payload.
+      {"rate_of_descent", "m/s", S::kSystem,
+       [](const R& r, int, int) { return -r.y[L::kNq + L::kTranslation]; }},
+      {"rate_of_descent_sl", "m/s", S::kSystem,
+       [](const R& r, int, int) {
+         return -r.y[L::kNq + L::kTranslation] *
+                std::sqrt(r.ws.inputs.density_payload_kg_per_m3 / 1.225);
+       }},
+      // Cluster quantities (CLUSTERS.md section 5): load share s_i = T_i / sum T, the cluster
+      // load factor k_N = N max s_i, fly-out angles, contact count and smallest gap.
+      {"load_share", "", S::kClusterCanopy,
+       [](const R& r, int i, int) {
+         const double sum = detail::total_leg_tension<L>(r.ws);
+         return sum > 0.0 ? r.ws.riser_tension_N[i] / sum : 0.0;
+       }},
+      {"cluster_load_factor", "", S::kCluster,
+       [](const R& r, int, int) {
+         const double sum = detail::total_leg_tension<L>(r.ws);
+         double largest = 0.0;
+         for (int k = 0; k < L::kCanopies; ++k)
+           largest = std::max(largest, r.ws.riser_tension_N[k]);
+         return sum > 0.0 ? L::kCanopies * largest / sum : 0.0;
+       }},
+      {"flyout", "rad", S::kClusterCanopy,
+       [](const R& r, int i, int) { return detail::flyout_angle<L>(r.model, r.ws, i); }},
+      {"contact_drag_factor", "", S::kClusterCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).contact_drag_factor; }},
+      {"contact_pairs", "", S::kCluster,
+       [](const R& r, int, int) { return static_cast<double>(r.ws.inputs.contact_pairs); }},
+      {"min_contact_gap", "m", S::kCluster,
+       [](const R& r, int, int) { return r.ws.inputs.min_contact_gap_m; }},
       // Inflated canopy size (the canopy model's r and h; without it, 0).
       {"canopy_radius", "m", S::kCanopy,
        [](const R& r, int i, int) { return r.canopy(i).canopy.radius_m; }},
@@ -226,11 +291,16 @@ void for_each_column(const system::PrpsModel& model, F&& f) {
       case ColumnScope::kSystemAxis:
         each_axis(0, base);
         break;
+      case ColumnScope::kCluster:
+        if constexpr (L::kCanopies > 1) f(c, 0, 0, base);
+        break;
       case ColumnScope::kCanopy:
       case ColumnScope::kCanopyAxis:
+      case ColumnScope::kClusterCanopy:
+        if (c.scope == ColumnScope::kClusterCanopy && L::kCanopies < 2) break;
         for (int i = 0; i < L::kCanopies; ++i) {
           const auto named = [&] { return base() + system::canopy_suffix(model, i); };
-          if (c.scope == ColumnScope::kCanopy) {
+          if (c.scope != ColumnScope::kCanopyAxis) {
             f(c, i, 0, named);
           } else {
             each_axis(i, named);

@@ -207,7 +207,7 @@ struct EquationsImpl {
       models::AeroInput a;
       a.v_air_B_m_per_s = b3.C_N_B.transpose() * v_air_N;
       a.density_kg_per_m3 = c.density_kg_per_m3;
-      a.force_factor = c.f_inf;
+      a.force_factor = c.f_inf * c.contact_drag_factor;
       a.dynamic_pressure_ratio = c.wake_ratio;
       c.aero = models::aero_loads(*par.aero, a);
       // M = M_ref + (r_ref - r_CG) x F about the CG (MODEL.md section 4).
@@ -244,6 +244,58 @@ struct EquationsImpl {
                  load_at_point(f_on_payload_N, riser.origin.r_N, ws.kin[L::kPayloadBody]));
         sink.add(L::canopy_body(i), kRiserForce,
                  load_at_point(-f_on_payload_N, canopy.origin.r_N, canopy));
+      }
+    }
+  }
+
+  // A canopy as a contact sphere (CLUSTERS.md section 2): centre J2 + (L1 - h/2) X_B3, radius the
+  // inflated one (canopy model) or contact_radius_m scaled by f_inf, q of the air at its CG.
+  static models::ContactBody contact_body(const PrpsModel& model, int i, const Ws& ws) {
+    const Kin& b = ws.kin[L::canopy_body(i)];
+    const CanopyInputs& in = ws.inputs.canopies[i];
+    const ParachuteParams& par = model.leg(i).parachute;
+    models::ContactBody body;
+    const double height = model.canopy(i) ? in.canopy.height_m : 0.0;
+    body.radius_m = model.canopy(i) ? in.canopy.radius_m : in.f_inf * par.contact_radius_m;
+    body.centre_N = b.origin.r_N + (par.reference_distance_m - 0.5 * height) * b.C_N_B.col(0);
+    body.velocity_N = b.cg.v_N + b.w_NB_N.cross(body.centre_N - b.cg.r_N);
+    body.dynamic_pressure_Pa = 0.5 * in.density_kg_per_m3 * (b.cg.v_N - in.wind_N).squaredNorm();
+    body.mass_kg = ws.inertia[L::canopy_body(i)].mass_kg;
+    return body;
+  }
+
+  // Canopy-canopy contact (CLUSTERS.md section 2): every overlapping pair pushes apart along the
+  // line of centres, at the centres (equal and opposite), and loses drag area; the drag factors
+  // are set before the aerodynamics uses them.
+  static void contact_loads(const PrpsModel& model, const LoadSink& sink) {
+    Ws& ws = sink.ws;
+    ModelInputs<NC>& in = ws.inputs;
+    in.contact_pairs = 0;
+    in.min_contact_gap_m = 0.0;
+    for (CanopyInputs& c : in.canopies) {
+      c.contact_drag_factor = 1.0;
+      c.contact_force_N.setZero();
+    }
+    if (NC < 2 || !model.params().contact.enabled) return;
+    std::array<models::ContactBody, NC> bodies;
+    for (int i = 0; i < NC; ++i) bodies[i] = contact_body(model, i, ws);
+    bool first = true;
+    for (int i = 0; i < NC; ++i) {
+      for (int j = i + 1; j < NC; ++j) {
+        const models::ContactPair pair =
+            models::contact(model.params().contact.law, bodies[i], bodies[j]);
+        in.min_contact_gap_m = first ? pair.gap_m : std::min(in.min_contact_gap_m, pair.gap_m);
+        first = false;
+        if (pair.gap_m >= 0.0) continue;
+        ++in.contact_pairs;
+        in.canopies[i].contact_drag_factor *= pair.drag_factor_i;
+        in.canopies[j].contact_drag_factor *= pair.drag_factor_j;
+        in.canopies[i].contact_force_N += pair.force_on_i_N;
+        in.canopies[j].contact_force_N -= pair.force_on_i_N;
+        sink.add(L::canopy_body(i), kContact,
+                 load_at_point(pair.force_on_i_N, bodies[i].centre_N, ws.kin[L::canopy_body(i)]));
+        sink.add(L::canopy_body(j), kContact,
+                 load_at_point(-pair.force_on_i_N, bodies[j].centre_N, ws.kin[L::canopy_body(j)]));
       }
     }
   }
@@ -303,6 +355,7 @@ struct EquationsImpl {
     for (int k = 0; k < NB; ++k) sink.add(k, kGravity, {model.weight_N(k), Vec3::Zero()});
 
     riser_loads(model, q, u, sink);
+    contact_loads(model, sink);
     aero_loads(model, sink);
     deployment_loads(model, q, u, sink);
     if (sink.by_source) mass_rate_report(ws);

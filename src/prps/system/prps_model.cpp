@@ -37,6 +37,7 @@ PrpsModel::PrpsModel(const PrpsParams& params)
   }
   if (params_.payload.aero) models::validate(*params_.payload.aero);
   if (params_.aero.wake) models::validate(*params_.aero.wake);
+  if (params_.contact.enabled) models::validate(params_.contact.law);
   std::set<std::string> names;
   for (LegParams& leg : params_.legs) {
     if (!names.insert(leg.name).second) {
@@ -49,6 +50,11 @@ PrpsModel::PrpsModel(const PrpsParams& params)
     if (p.aero) models::validate(*p.aero);
     // The canopy's aerodynamic reference is its L1 (MODEL.md section 4).
     if (m.canopy) p.reference_distance_m = m.canopy->params().canopy_cm_distance_m;
+    if (params_.contact.enabled && !m.canopy && !(p.contact_radius_m > 0.0)) {
+      throw std::invalid_argument(fmt::format(
+          "canopy '{}': contact needs its radius: a canopy model or contact_radius_m > 0",
+          leg.name));
+    }
     if (params_.attachment == AttachmentForm::kConfluence && leg.deployment.enabled) {
       throw std::invalid_argument(
           "deployment from the payload needs the payload attachment form (the legs of the "

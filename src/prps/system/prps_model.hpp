@@ -37,10 +37,11 @@ enum LoadSource : int {
   kThrust = 3,
   kMassEjection = 4,
   kMassRate = 5,
-  kNumLoadSources = 6
+  kContact = 6,
+  kNumLoadSources = 7
 };
 inline constexpr std::array<const char*, kNumLoadSources> kLoadSourceNames{
-    "gravity", "riser", "aero", "thrust", "mass_ejection", "mass_rate"};
+    "gravity", "riser", "aero", "thrust", "mass_ejection", "mass_rate", "contact"};
 
 /// Every model input and output of one canopy in one evaluation (DESIGN rule 9).
 struct CanopyInputs {
@@ -57,6 +58,8 @@ struct CanopyInputs {
   models::AeroLoads aero;
   Vec3 aero_force_N = Vec3::Zero();
   double transfer_mass_rate_kg_per_s = 0.0;  // lambda Ldot while its riser pays out
+  double contact_drag_factor = 1.0;     // drag area kept while overlapping others (contact.hpp)
+  Vec3 contact_force_N = Vec3::Zero();  // sum of the contact pushes on it, N
 };
 
 /// Every model input and output of one evaluation, kept for output (DESIGN rule 9).
@@ -67,6 +70,8 @@ struct ModelInputs {
   models::AeroLoads aero_payload;
   Vec3 aero_force_payload_N = Vec3::Zero();
   std::array<CanopyInputs, NCanopies> canopies{};
+  int contact_pairs = 0;           // pairs of canopies overlapping
+  double min_contact_gap_m = 0.0;  // smallest gap between contact spheres (< 0: overlap)
 };
 
 /// A failure of the equations of motion at a state (singular attitude, non-finite result).

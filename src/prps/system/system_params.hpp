@@ -10,6 +10,7 @@
 #include "prps/models/aerodynamics.hpp"
 #include "prps/models/atmosphere.hpp"
 #include "prps/models/canopy.hpp"
+#include "prps/models/contact.hpp"
 #include "prps/models/inflation.hpp"
 #include "prps/models/riser.hpp"
 #include "prps/models/wake.hpp"
@@ -43,6 +44,8 @@ struct ParachuteParams {
   std::optional<models::AeroParams> aero;
   /// L1: J2 to the aerodynamic reference point along X_B3 (the canopy model's L1 when present).
   double reference_distance_m = 93.0;
+  /// Contact sphere radius without a canopy model (with one: its inflated radius), m.
+  double contact_radius_m = 0.0;
 };
 
 /// Deployment (MODEL.md section 4): the slack riser pays out from the payload and its mass moves
@@ -89,6 +92,12 @@ struct AeroOptions {
   std::optional<models::WakeParams> wake;
 };
 
+/// Canopy-canopy contact of a cluster (models/contact.hpp); absent: no contact.
+struct ContactOptions {
+  bool enabled = false;
+  models::ContactParams law;
+};
+
 struct PrpsParams {
   PayloadParams payload;
   /// The legs, one per canopy (1 to kMaxCanopies), in the order of the state layout.
@@ -97,6 +106,7 @@ struct PrpsParams {
   ConfluenceParams confluence;  // confluence form only
   EnvironmentParams environment;
   AeroOptions aero;
+  ContactOptions contact;
 };
 
 }  // namespace prps::system
