@@ -74,7 +74,8 @@ file(GLOB_RECURSE PRPS_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/newton_euler/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/io/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/mc/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/mc/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/report/*.cpp)
 add_library(prps_lib STATIC ${PRPS_LIB_SOURCES})
 target_include_directories(prps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(prps_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
@@ -97,6 +98,9 @@ if(PRPS_WITH_MPI)
   target_link_libraries(prps PRIVATE MPI::MPI_CXX)
   find_program(PRPS_MPIEXEC NAMES mpirun mpiexec HINTS ${MPI_CXX_COMPILER_DIRECTORY})
 endif()
+
+# The page of `prps report` (report/): bundled and embedded into the prps binary.
+add_subdirectory(report)
 
 if(PRPS_BUILD_TESTS)
   enable_testing()

@@ -13,7 +13,8 @@ DEB_PACKAGES := build-essential cmake ninja-build ccache pkg-config \
   libboost-dev python3 python3-numpy python3-matplotlib \
   pybind11-dev python3-dev python3-pytest \
   clang libclang-rt-14-dev clang-tidy \
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin \
+  chromium
 
 .PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy
 
@@ -27,6 +28,12 @@ deps:
 	  export DEBIAN_FRONTEND=noninteractive; \
 	  apt-get update -q && apt-get install -y -q --no-install-recommends $$missing; \
 	fi
+	@# Node.js and npm for the report page (report/): Debian's unless some Node.js is there already.
+	@command -v npm > /dev/null || { export DEBIAN_FRONTEND=noninteractive; \
+	  apt-get update -q && apt-get install -y -q --no-install-recommends nodejs npm; }
+	@# three.js, uPlot, esbuild, playwright-core at the versions of report/package-lock.json.
+	@[ report/node_modules/.package-lock.json -nt report/package-lock.json ] || \
+	  (cd report && npm ci --no-audit --no-fund)
 
 # With MPI when it is installed (issue 5: `prps mc` under mpirun, tested by mc_mpi_equivalence).
 configure: deps
@@ -47,6 +54,8 @@ STUDIES := e2e_fixed_geometry srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_r
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
 	$(BUILD_DIR)/prps run scenarios/srb_validation.toml -o $(RESULTS)/srb_validation
+	$(BUILD_DIR)/prps report $(RESULTS)
+	$(BUILD_DIR)/prps report $(RESULTS)/srb_validation
 	for s in $(STUDIES); do $(BUILD_DIR)/prps run scenarios/studies/$$s.toml -o $(RESULTS)/studies/$$s || exit 1; done
 	$(PYTHON) tools/plot.py $(RESULTS) --e2e $(RESULTS) --srb $(RESULTS)/srb_validation \
 	  --fixed-geometry $(RESULTS)/studies/e2e_fixed_geometry \

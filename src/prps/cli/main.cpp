@@ -13,6 +13,7 @@
 #include "prps/io/output_files.hpp"
 #include "prps/io/scenario.hpp"
 #include "prps/sim/simulation.hpp"
+#include "report_command.hpp"
 
 namespace {
 
@@ -183,6 +184,20 @@ int run_cli(int argc, char** argv) {
   bool mc_no_plot = false;
   mc->add_flag("--no-plot", mc_no_plot, "Skip the PNGs (tools/plot_mc.py, /usr/bin/python3)");
 
+  prps::cli::ReportArgs report_args;
+  CLI::App* report = app.add_subcommand(
+      "report",
+      "Write one self-contained HTML page of a run or Monte Carlo folder: summary, 3D replay, "
+      "plots (docs/report.md)");
+  report->add_option("dir", report_args.dir, "Folder of `prps run` or `prps mc`")->required();
+  report->add_option("-o,--output", report_args.output, "Page to write (default DIR/report.html)");
+  report->add_option("--campaign", report_args.campaign,
+                     "Monte Carlo: the campaign file (default: statistics.json's campaign_file)");
+  report
+      ->add_option("--worst", report_args.worst,
+                   "Monte Carlo: runs replayed and embedded per statistic")
+      ->capture_default_str();
+
   // MPI (when built with it) takes its arguments out before the command line is parsed.
   const prps::cli::ProcessGroup group = prps::cli::process_group(argc, argv);
   struct EndGroup {
@@ -194,6 +209,7 @@ int run_cli(int argc, char** argv) {
       mc_args.plot = !mc_no_plot;
       return prps::cli::mc_command(mc_args, group, argv[0]);
     }
+    if (*report) return prps::cli::report_command(report_args);
     if (*run) return run_command(scenario, out_dir, !no_wall_time);
     if (*eom) return eom_command(scenario, state_file, t);
     if (*compare) return compare_command(scenario, out_dir, !no_plot, argv[0]);

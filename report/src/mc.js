@@ -1,0 +1,151 @@
+// The page of a Monte Carlo campaign: landing footprint with the 1-2-3 sigma ellipses,
+// histograms of the loads and landing speeds, the worst runs of each statistic (replayed by
+// `prps report` and embedded: click one to replay it) and the table of every run.
+import uPlot from "uplot";
+import { el, num, unitOf } from "./format.js";
+import { mountRun } from "./run_view.js";
+
+const HISTOGRAMS = ["peak_riser_tension_N", "peak_opening_load_N", "peak_payload_load_factor_g",
+  "peak_payload_acceleration_g", "touchdown_vertical_speed_m_per_s", "touchdown_speed_m_per_s",
+  "max_payload_swing_deg", "max_parachute_swing_deg"];
+const TABLE_COLUMNS = ["run", "status", "touchdown_vertical_speed_m_per_s", "touchdown_speed_m_per_s",
+  "landing_east_m", "landing_north_m", "peak_riser_tension_N", "peak_opening_load_N",
+  "peak_payload_load_factor_g", "max_payload_swing_deg", "max_parachute_swing_deg", "time_of_flight_s"];
+const label = (c) => c.replace(/_(m_per_s|N|g|deg|m|s)$/, "").replaceAll("_", " ");
+const isSuccess = (s) => s === "completed" || s === "ground";
+
+function table(runs) {
+  const h = runs.header;
+  const col = (name) => h.indexOf(name);
+  const ok = runs.rows.filter((r) => isSuccess(r[col("status")]));
+  return { h, col, rows: runs.rows, ok, values: (name) => ok.map((r) => r[col(name)]).filter(Number.isFinite) };
+}
+
+// Equal metres per pixel on both axes, so the ellipses keep their shape.
+function equalRange(xs, ys, w, h) {
+  const [x0, x1] = [Math.min(...xs), Math.max(...xs)], [y0, y1] = [Math.min(...ys), Math.max(...ys)];
+  const mpp = Math.max((x1 - x0) / w, (y1 - y0) / h, 1 / w) * 1.15;
+  const cx = (x0 + x1) / 2, cy = (y0 + y1) / 2;
+  return { x: [cx - (mpp * w) / 2, cx + (mpp * w) / 2], y: [cy - (mpp * h) / 2, cy + (mpp * h) / 2] };
+}
+
+function footprint(container, data, t, width, onRun) {
+  const east = t.ok.map((r) => r[t.col("landing_east_m")]);
+  const north = t.ok.map((r) => r[t.col("landing_north_m")]);
+  const ellipses = data.ellipses || [];
+  const replayed = t.ok.filter((r) => data.replays[String(r[t.col("run")])]);
+  const facets = [{ scale: "x", auto: false }, { scale: "y", auto: false }];
+  const series = [null,
+    { label: "landing points", stroke: "#1f77b4", fill: "#1f77b488", facets, paths: () => null, points: { show: true, size: 6 } },
+    ...ellipses.map((e, i) => ({ label: `${e.sigma}σ`, stroke: ["#2ca02c", "#ff7f0e", "#d62728"][i % 3], width: 1.5, facets,
+      paths: uPlot.paths.linear(), points: { show: false } })),
+    { label: "replayed (click a table row)", stroke: "#000", fill: "#0000", facets, paths: () => null, points: { show: true, size: 10, width: 1.5 } }];
+  const plotData = [null, [east, north], ...ellipses.map((e) => [e.east_m, e.north_m]),
+    [replayed.map((r) => r[t.col("landing_east_m")]), replayed.map((r) => r[t.col("landing_north_m")])]];
+  const height = 460;
+  const allX = east.concat(...ellipses.map((e) => e.east_m)), allY = north.concat(...ellipses.map((e) => e.north_m));
+  const range = allX.length ? equalRange(allX, allY, width - 80, height - 60) : { x: [-1, 1], y: [-1, 1] };
+  const box = el("div", { class: "plot-panel footprint" });
+  container.append(el("section", {}, el("h2", {}, "Landing footprint (east, north of the launch point)"), box));
+  const u = new uPlot({
+    mode: 2, width, height, series, legend: { live: false },
+    scales: { x: { time: false, range: () => range.x }, y: { range: () => range.y } },
+    axes: [{ label: "east [m]" }, { label: "north [m]" }],
+    cursor: { drag: { x: false, y: false } },
+  }, plotData, box);
+  // A click near a replayed run's point replays it.
+  u.over.addEventListener("click", () => {
+    const e = u.posToVal(u.cursor.left, "x"), n = u.posToVal(u.cursor.top, "y");
+    let best = null, bestD = Infinity;
+    for (const r of replayed) {
+      const d = Math.hypot(r[t.col("landing_east_m")] - e, r[t.col("landing_north_m")] - n);
+      if (d < bestD) { bestD = d; best = r; }
+    }
+    const mpp = (range.x[1] - range.x[0]) / u.bbox.width * devicePixelRatio;
+    if (best && bestD < 12 * mpp) onRun(best[t.col("run")]);
+  });
+}
+
+function histogram(container, name, values, width, stats) {
+  const n = values.length;
+  if (n === 0) return;
+  const lo = Math.min(...values), hi = Math.max(...values);
+  const bins = Math.min(30, Math.max(5, Math.ceil(Math.sqrt(n))));
+  const w = hi > lo ? (hi - lo) / bins : 1;
+  const counts = new Array(bins).fill(0);
+  for (const v of values) counts[Math.min(bins - 1, Math.floor((v - lo) / w))]++;
+  const centres = counts.map((_, i) => lo + (i + 0.5) * w);
+  const s = (stats && stats[name]) || {};
+  const unit = unitOf(name);
+  const box = el("div", { class: "plot-panel histogram", "data-statistic": name });
+  container.append(el("div", { class: "histogram-cell" },
+    el("h4", {}, label(name), unit ? ` [${unit}]` : ""),
+    el("p", { class: "stat-line" }, `mean ${num(s.mean)} · σ ${num(s.std)} · p99 ${num(s.p99)} · max ${num(s.max)} (run ${s.max_run ?? "–"})`),
+    box));
+  new uPlot({
+    width, height: 190, legend: { show: false },
+    scales: { x: { time: false, range: () => [lo - w, hi + w] } },
+    axes: [{ values: (u, v) => v.map((x) => num(x, 3)) }, { label: "runs", size: 45 }],
+    series: [{}, { stroke: "#1f77b4", fill: "#1f77b466", paths: uPlot.paths.bars({ size: [1, Infinity], align: 0 }), points: { show: false } }],
+  }, [centres, counts], box);
+}
+
+function worstTables(container, data, t, onRun) {
+  const cells = Object.entries(data.worst).map(([stat, runs]) => el("div", { class: "worst" },
+    el("h4", {}, `Worst by ${label(stat)}`),
+    el("table", { class: "runs worst-table", "data-statistic": stat },
+      el("tr", {}, el("th", {}, "run"), el("th", {}, `${label(stat)} [${unitOf(stat)}]`)),
+      runs.map((k) => {
+        const row = t.rows.find((r) => r[t.col("run")] === k);
+        return el("tr", { class: "replayable", onclick: () => onRun(k) },
+          el("td", {}, String(k)), el("td", {}, num(row ? row[t.col(stat)] : NaN, 5)));
+      }))));
+  container.append(el("section", {}, el("h2", {}, "Worst runs (click to replay)"), el("div", { class: "worst-grid" }, cells)));
+}
+
+function allRuns(container, data, t, onRun) {
+  const cols = TABLE_COLUMNS.filter((c) => t.col(c) >= 0);
+  const body = t.rows.map((r) => {
+    const k = r[t.col("run")];
+    const replayable = Boolean(data.replays[String(k)]);
+    return el("tr", replayable ? { class: "replayable", onclick: () => onRun(k) } : {},
+      cols.map((c) => el("td", {}, typeof r[t.col(c)] === "number" && c !== "run" ? num(r[t.col(c)], 5) : String(r[t.col(c)] ?? "–"))));
+  });
+  container.append(el("details", { class: "all-runs" },
+    el("summary", {}, `All ${t.rows.length} runs (rows in bold are embedded and replay on a click)`),
+    el("table", { class: "runs all-runs-table" }, el("tr", {}, cols.map((c) => el("th", {}, label(c)))), body)));
+}
+
+/** Mounts the campaign page; `onView(view)` is told which run view is shown. */
+export function mountMc(app, data, onView) {
+  const s = data.statistics;
+  const t = table(data.runs);
+  const width = Math.max(500, app.clientWidth - 24);
+  const counts = Object.entries(s.status_counts || {}).map(([k, v]) => `${v} ${k}`).join(", ");
+  app.append(el("header", { class: "run-header" },
+    el("h1", {}, s.campaign || "Monte Carlo campaign", " ", el("span", { class: "status ok" }, "Monte Carlo")),
+    el("p", { class: "message" }, `${t.rows.length} runs (${counts}) · master seed ${s.master_seed} · ${s.campaign_file || ""}`),
+    el("p", { class: "note" }, `The ${Object.keys(data.replays).length} runs below the tables were replayed by prps report through the library (as prps mc --only K) and embedded with thinned histories; the page itself cannot simulate.`)));
+  const runBox = el("div", { class: "mc-run" });
+  let view = null;
+  const showRun = (k) => {
+    const d = data.replays[String(k)];
+    if (!d) throw new Error(`run ${k} is not embedded`);
+    if (view) view.dispose();
+    runBox.replaceChildren(el("h2", { class: "mc-run-title" }, `Replay of run ${k}`));
+    view = mountRun(runBox, d, "h3");
+    onView(view);
+    runBox.scrollIntoView({ behavior: "smooth" });
+    return view;
+  };
+  footprint(app, data, t, width, showRun);
+  const grid = el("div", { class: "histogram-grid" });
+  app.append(el("section", {}, el("h2", {}, "Loads and landing speeds"), grid));
+  const hw = Math.max(300, Math.floor(width / 2) - 24);
+  for (const name of HISTOGRAMS) if (t.col(name) >= 0) histogram(grid, name, t.values(name), hw, s.outcomes);
+  worstTables(app, data, t, showRun);
+  allRuns(app, data, t, showRun);
+  app.append(runBox);
+  return { showRun };
+}
+

@@ -1,0 +1,312 @@
+// The 3D replay: payload cylinder, risers coloured by tension (grey when slack), canopy domes
+// sized by their inflated radius and height, the payload's trail, the ground with a grid and a
+// north arrow. Scene axes: x east, y up, z south (three.js is y-up and right-handed), so a
+// vector in N (X up, Y east, Z north at azimuth 0) maps through one fixed rotation.
+import * as THREE from "three";
+import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
+import { CSS2DObject, CSS2DRenderer } from "three/examples/jsm/renderers/CSS2DRenderer.js";
+import { discoverBodies, frameAt, stateAt } from "./bodies.js";
+import { el, withUnit } from "./format.js";
+
+const UP = new THREE.Vector3(0, 1, 0);
+const SLACK_TENSION_N = 1.0;
+const TAUT = new THREE.Color(0x2166ac), LOADED = new THREE.Color(0xb2182b), SLACK = new THREE.Color(0x9a9a9a);
+const SPEEDS = [0.1, 0.25, 0.5, 1, 2, 5, 10];
+
+// N -> scene for a launch azimuth a (Z_N at a clockwise from north, Y_N at a + 90 deg):
+// east = y cos a + z sin a, north = -y sin a + z cos a, scene = (east, up, -north).
+function nToSceneMatrix(azimuthDeg) {
+  const a = (azimuthDeg * Math.PI) / 180, c = Math.cos(a), s = Math.sin(a);
+  return new THREE.Matrix4().set(0, c, s, 0, 1, 0, 0, 0, 0, s, -c, 0, 0, 0, 0, 1);
+}
+
+export class Replay {
+  constructor(container, data) {
+    this.data = data;
+    this.bodies = discoverBodies(data);
+    this.toScene = nToSceneMatrix(data.summary.launch_azimuth_deg || 0);
+    this.toN = this.toScene.clone().invert();
+    this.t = this.bodies.t[0];
+    this.speed = 1;
+    this.playing = false;
+    this.follow = true;
+    this.listeners = [];
+    this.container = container;
+    this.buildDom(container);
+    this.buildScene();
+    this.setTime(this.t);
+    this.resetView();
+    this.lastFrame = performance.now();
+    this.renderer.setAnimationLoop(() => this.tick());
+  }
+
+  /** Calls f(t) whenever the replay time changes (slider, play, seek). */
+  onTime(f) { this.listeners.push(f); }
+
+  scenePoint(v) { return new THREE.Vector3(v[0], v[1], v[2]).applyMatrix4(this.toScene); }
+  nPoint(p) { const q = p.clone().applyMatrix4(this.toN); return [q.x, q.y, q.z]; }
+
+  buildDom(container) {
+    const b = this.bodies;
+    this.view = el("div", { class: "replay-view" });
+    this.playButton = el("button", { class: "play", title: "play / pause (space)", onclick: () => this.toggle() }, "▶");
+    this.slider = el("input", { type: "range", min: b.t[0], max: b.t[b.t.length - 1], step: "any", value: b.t[0], class: "time-slider" });
+    this.slider.addEventListener("input", () => { this.pause(); this.setTime(Number(this.slider.value)); });
+    const speed = el("select", { title: "replay speed" },
+      SPEEDS.map((s) => { const o = el("option", { value: s }, `${s}×`); if (s === 1) o.selected = true; return o; }));
+    speed.addEventListener("change", () => { this.speed = Number(speed.value); });
+    const follow = el("input", { type: "checkbox" });
+    follow.checked = true;
+    follow.addEventListener("change", () => { this.follow = follow.checked; });
+    this.clock = el("span", { class: "clock" });
+    this.readout = el("div", { class: "replay-readout" });
+    const controls = el("div", { class: "replay-controls" }, this.playButton, speed, this.slider, this.clock,
+      el("label", {}, follow, " follow payload"),
+      el("button", { onclick: () => this.resetView() }, "reset view"));
+    container.append(el("section", { class: "replay" }, el("h2", {}, "Replay"), this.view, controls, this.readout));
+  }
+
+  buildScene() {
+    const width = this.view.clientWidth || 900, height = this.view.clientHeight || 520;
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(window.devicePixelRatio || 1);
+    this.renderer.setSize(width, height);
+    this.view.append(this.renderer.domElement);
+    this.labels = new CSS2DRenderer();
+    this.labels.setSize(width, height);
+    this.labels.domElement.className = "replay-labels";
+    this.view.append(this.labels.domElement);
+
+    const scene = (this.scene = new THREE.Scene());
+    scene.background = new THREE.Color(0xdfe9f3);
+    scene.add(new THREE.HemisphereLight(0xffffff, 0x8a7f6a, 2.2));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+    sun.position.set(0.4, 1, 0.3);
+    scene.add(sun);
+    this.camera = new THREE.PerspectiveCamera(45, width / height, 0.5, 2e5);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = false;
+
+    this.buildGround();
+    this.buildPayload();
+    this.canopies = this.bodies.canopies.map((c) => this.buildCanopy(c));
+    new ResizeObserver(() => this.resize()).observe(this.view);
+  }
+
+  buildGround() {
+    // The trail over the whole run, drawn up to the current frame.
+    const cg = this.bodies.payload.cg;
+    const pts = [];
+    this.trailCount = [];  // points of the trail up to and including frame k
+    for (let k = 0; k < this.bodies.t.length; k++) {
+      const v = [cg[0][k], cg[1][k], cg[2][k]];
+      if (v.every(Number.isFinite)) pts.push(this.scenePoint(v));
+      this.trailCount.push(pts.length);
+    }
+    this.trail = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
+      new THREE.LineBasicMaterial({ color: 0x444444 }));
+    this.scene.add(this.trail);
+    const box = new THREE.Box3().setFromPoints(pts.length ? pts : [new THREE.Vector3()]);
+    const centre = box.getCenter(new THREE.Vector3());
+    const span = Math.max(400, box.max.x - box.min.x, box.max.z - box.min.z) * 1.6;
+    const cell = 10 ** Math.floor(Math.log10(span / 10));
+    const size = Math.ceil(span / cell) * cell;
+    const ground = new THREE.Mesh(new THREE.PlaneGeometry(size, size),
+      new THREE.MeshLambertMaterial({ color: 0xb9c9a3, side: THREE.DoubleSide }));
+    ground.rotation.x = -Math.PI / 2;
+    ground.position.set(centre.x, -0.05, centre.z);
+    this.scene.add(ground);
+    const grid = new THREE.GridHelper(size, Math.round(size / cell), 0x5f6f52, 0x8a9a7a);
+    grid.position.set(centre.x, 0, centre.z);
+    this.scene.add(grid);
+    this.gridCell = cell;
+    // North: the scene's -z direction whatever the launch azimuth (nToSceneMatrix).
+    const corner = new THREE.Vector3(centre.x - size * 0.4, 0.5, centre.z + size * 0.4);
+    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, -1), corner, size * 0.12, 0xc0392b, size * 0.03, size * 0.015);
+    this.scene.add(arrow);
+    const n = new CSS2DObject(el("div", { class: "north-label" }, "N"));
+    n.position.copy(corner).add(new THREE.Vector3(0, 0, -size * 0.135));
+    this.scene.add(n);
+  }
+
+  buildPayload() {
+    const p = this.bodies.payload;
+    const geometry = new THREE.CylinderGeometry(p.diameter / 2, p.diameter / 2, p.length, 32);
+    geometry.rotateZ(-Math.PI / 2);  // the cylinder's axis along the body's X_B1
+    this.payload = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xe8e2d0, roughness: 0.6 }));
+    this.scene.add(this.payload);
+  }
+
+  buildCanopy(c) {
+    const riserGeometry = new THREE.CylinderGeometry(0.45, 0.45, 1, 8, 1, true);
+    riserGeometry.translate(0, 0.5, 0);  // from the origin (J1) to y = 1 (J2, scaled)
+    const riser = new THREE.Mesh(riserGeometry, new THREE.MeshBasicMaterial({ color: TAUT.clone(), transparent: true }));
+    const group = new THREE.Group();  // at J2, y along X_B3
+    const dome = new THREE.Mesh(new THREE.SphereGeometry(1, 40, 16, 0, 2 * Math.PI, 0, Math.PI / 2),
+      new THREE.MeshStandardMaterial({ color: 0xf28e2b, side: THREE.DoubleSide, roughness: 0.8 }));
+    const linePts = [];
+    for (let i = 0; i < 16; i++) {
+      const a = (2 * Math.PI * i) / 16;
+      linePts.push(new THREE.Vector3(0, 0, 0), new THREE.Vector3(Math.cos(a), 1, Math.sin(a)));
+    }
+    const lines = new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(linePts),
+      new THREE.LineBasicMaterial({ color: 0x555555 }));
+    group.add(dome, lines);
+    const cg = new THREE.Mesh(new THREE.SphereGeometry(0.8, 12, 8), new THREE.MeshBasicMaterial({ color: 0x222222 }));
+    const label = new CSS2DObject(el("div", { class: "body-label" }, c.name));
+    dome.add(label);
+    label.position.set(0, 1.2, 0);
+    this.scene.add(riser, group, cg);
+    return { riser, group, dome, lines, cg };
+  }
+
+  /** Moves every body to time t (clamped to the run) and tells the listeners. */
+  setTime(t) {
+    const b = this.bodies;
+    this.t = Math.min(Math.max(t, b.t[0]), b.t[b.t.length - 1]);
+    const s = stateAt(b, this.t);
+    const p = s.payload;
+    this.payload.visible = p.present;
+    if (p.present) {
+      this.payload.position.copy(this.scenePoint(p.cg));
+      const [theta, psi, phi] = p.angles;
+      if ([theta, psi, phi].every(Number.isFinite)) {
+        // C_N_B1 = Ry(theta) Rz(psi) Rx(phi) (body-fixed Y-Z-X), then N -> scene.
+        const c = new THREE.Matrix4().makeRotationY(theta)
+          .multiply(new THREE.Matrix4().makeRotationZ(psi))
+          .multiply(new THREE.Matrix4().makeRotationX(phi));
+        this.payload.quaternion.setFromRotationMatrix(this.toScene.clone().multiply(c));
+      }
+    }
+    const tensions = [];
+    s.canopies.forEach((c, i) => {
+      const o = this.canopies[i];
+      o.riser.visible = c.riserPresent;
+      if (c.riserPresent) {
+        const a = this.scenePoint(c.j1), d = this.scenePoint(c.j2).sub(a);
+        const len = d.length();
+        o.riser.position.copy(a);
+        if (len > 0) o.riser.quaternion.setFromUnitVectors(UP, d.clone().divideScalar(len));
+        o.riser.scale.set(1, len, 1);
+        const slack = !(c.tension > SLACK_TENSION_N);
+        const col = o.riser.material.color;
+        if (slack) col.copy(SLACK); else col.lerpColors(TAUT, LOADED, Math.min(1, c.tension / b.peakTension));
+        o.riser.material.opacity = slack ? 0.45 : 1;
+        tensions.push(`${c.name}: ${slack ? "slack" : withUnit(c.tension, "N", 3)}`);
+      }
+      o.group.visible = c.canopyPresent;
+      if (c.canopyPresent) {
+        o.group.position.copy(this.scenePoint(c.j2));
+        const axis = new THREE.Vector3(...c.axis).transformDirection(this.toScene);
+        o.group.quaternion.setFromUnitVectors(UP, axis);
+        const r = Math.max(c.radius, 1e-3), h = Math.max(c.height, 1e-3);
+        o.dome.position.set(0, c.l1, 0);
+        o.dome.scale.set(r, h, r);
+        o.lines.scale.set(r, c.l1, r);
+      }
+      o.cg.visible = c.cg.every(Number.isFinite);
+      if (o.cg.visible) o.cg.position.copy(this.scenePoint(c.cg));
+    });
+    this.trail.geometry.setDrawRange(0, this.trailCount[frameAt(b.t, this.t)[0]]);
+    if (this.follow && p.present) this.followTo(this.payload.position);
+    this.followed = this.payload.position.clone();
+    this.slider.value = String(this.t);
+    this.clock.textContent = `t = ${this.t.toFixed(2)} s`;
+    this.readout.textContent = `altitude ${withUnit(p.cg[0], "m")} · riser tension ${tensions.join(", ") || "–"}`;
+    for (const f of this.listeners) f(this.t);
+  }
+
+  // Camera and orbit centre move with the payload, keeping whatever view the user orbited to.
+  followTo(target) {
+    if (!this.followed) return;
+    const delta = target.clone().sub(this.followed);
+    this.controls.target.add(delta);
+    this.camera.position.add(delta);
+  }
+
+  // The largest extent of the system over the run (payload to the farthest canopy apex), from
+  // a sample of frames: the default view keeps the whole system in sight as the canopies open.
+  systemSize() {
+    const b = this.bodies, n = b.t.length;
+    let size = b.payload.length;
+    for (let i = 0; i < Math.min(n, 80); i++) {
+      const st = stateAt(b, b.t[Math.floor((i * (n - 1)) / Math.max(1, Math.min(n, 80) - 1))]);
+      for (const c of st.canopies) {
+        if (!c.canopyPresent || !st.payload.present) continue;
+        const d = Math.hypot(...c.j2.map((v, j) => v - st.payload.cg[j]));
+        size = Math.max(size, d + c.l1 + c.height);
+      }
+    }
+    return size;
+  }
+
+  // Looks from 20 deg above the horizon at a point above the payload, about the middle of the
+  // deployed system, from far enough to see all of it.
+  resetView() {
+    this.size = this.size || this.systemSize();
+    const base = this.payload.visible ? this.payload.position.clone() : new THREE.Vector3();
+    const target = base.add(new THREE.Vector3(0, 0.45 * this.size, 0));
+    const d = Math.max(60, this.size * 1.5), el = (20 * Math.PI) / 180, az = (35 * Math.PI) / 180;
+    this.controls.target.copy(target);
+    this.camera.position.copy(target).add(new THREE.Vector3(d * Math.cos(el) * Math.sin(az), d * Math.sin(el), d * Math.cos(el) * Math.cos(az)));
+    this.controls.update();
+  }
+
+  toggle() { if (this.playing) this.pause(); else this.play(); }
+  play() {
+    const b = this.bodies;
+    if (this.t >= b.t[b.t.length - 1]) this.setTime(b.t[0]);
+    this.playing = true;
+    this.playButton.textContent = "❚❚";
+  }
+  pause() { this.playing = false; this.playButton.textContent = "▶"; }
+
+  tick() {
+    const now = performance.now();
+    const dt = (now - this.lastFrame) / 1000;
+    this.lastFrame = now;
+    if (this.playing) {
+      const b = this.bodies;
+      this.setTime(this.t + dt * this.speed);
+      if (this.t >= b.t[b.t.length - 1]) this.pause();
+    }
+    this.controls.update();
+    this.renderer.render(this.scene, this.camera);
+    this.labels.render(this.scene, this.camera);
+  }
+
+  resize() {
+    const w = this.view.clientWidth, h = this.view.clientHeight;
+    if (!w || !h) return;
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+    this.renderer.setSize(w, h);
+    this.labels.setSize(w, h);
+  }
+
+  /** Test hook: the drawn bodies' points at time t in N [m], read back from the scene. */
+  bodyPositions(t) {
+    this.pause();
+    this.setTime(t);
+    this.scene.updateMatrixWorld(true);
+    const at = (o, local) => (o.visible ? this.nPoint(o.localToWorld(local)) : null);
+    return {
+      t: this.t,
+      payload: at(this.payload, new THREE.Vector3()),
+      canopies: this.canopies.map((o, i) => ({
+        name: this.bodies.canopies[i].name,
+        j1: at(o.riser, new THREE.Vector3()),
+        j2: at(o.riser, new THREE.Vector3(0, 1, 0)),
+        cg: at(o.cg, new THREE.Vector3()),
+        domeVisible: o.group.visible,
+      })),
+    };
+  }
+
+  dispose() {
+    this.renderer.setAnimationLoop(null);
+    this.renderer.dispose();
+    this.controls.dispose();
+  }
+}
+

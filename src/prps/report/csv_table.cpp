@@ -1,0 +1,115 @@
+#include "prps/report/csv_table.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "prps/report/report_error.hpp"
+
+namespace prps::report {
+
+namespace {
+
+// One line's fields; a quoted field may hold commas and doubled quotes (runs.csv messages).
+std::vector<std::string> split_fields(std::string_view line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted && ch == '"') {
+      const bool doubled = i + 1 < line.size() && line[i + 1] == '"';
+      if (doubled) fields.back() += '"';
+      i += doubled ? 1 : 0;
+      quoted = doubled;
+    } else if (!quoted && ch == '"') {
+      quoted = true;
+    } else if (!quoted && ch == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += ch;
+    }
+  }
+  return fields;
+}
+
+}  // namespace
+
+int NumericTable::find(const std::string& name) const {
+  for (std::size_t j = 0; j < header.size(); ++j) {
+    if (header[j] == name) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ReportInputError(fmt::format("{}: cannot be read (expected {})", path, what));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CsvTable parse_csv(const std::string& text, const std::string& name) {
+  if (text.empty()) {
+    throw ReportInputError(
+        fmt::format("{}: empty file, expected a header line of column names", name));
+  }
+  // Every line prps writes ends in a newline: a missing one means the writer was cut off.
+  if (text.back() != '\n') {
+    throw ReportInputError(fmt::format(
+        "{}: the last line has no line break (truncated file?); expected complete rows", name));
+  }
+  CsvTable t;
+  std::size_t begin = 0;
+  int line_no = 0;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    std::string_view line(text.data() + begin, end - begin);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    begin = end + 1;
+    ++line_no;
+    std::vector<std::string> fields = split_fields(line);
+    if (line_no == 1) {
+      t.header = std::move(fields);
+      continue;
+    }
+    if (fields.size() != t.header.size()) {
+      throw ReportInputError(fmt::format(
+          "{}:{}: expected {} fields as in the header, found {} (truncated or corrupt file?)", name,
+          line_no, t.header.size(), fields.size()));
+    }
+    t.rows.push_back(std::move(fields));
+  }
+  return t;
+}
+
+CsvTable read_csv_file(const std::string& path) {
+  return parse_csv(read_text_file(path, "a CSV table"), path);
+}
+
+NumericTable to_numeric(const CsvTable& table, const std::string& name) {
+  NumericTable n;
+  n.header = table.header;
+  n.columns.assign(table.header.size(), std::vector<double>(table.rows.size()));
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    for (std::size_t j = 0; j < table.header.size(); ++j) {
+      const std::string& cell = table.rows[i][j];
+      double v = std::numeric_limits<double>::quiet_NaN();
+      if (!cell.empty()) {
+        char* end = nullptr;
+        v = std::strtod(cell.c_str(), &end);
+        if (end != cell.c_str() + cell.size()) {
+          throw ReportInputError(fmt::format("{}:{}: column '{}': '{}' is not a number", name,
+                                             i + 2, table.header[j], cell));
+        }
+      }
+      n.columns[j][i] = v;
+    }
+  }
+  return n;
+}
+
+}  // namespace prps::report

@@ -1,0 +1,194 @@
+#include "prps/report/run_data.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "prps/report/decimate.hpp"
+#include "prps/report/report_error.hpp"
+
+namespace prps::report {
+
+namespace {
+
+constexpr double kSeaLevelDensity_kg_per_m3 = 1.225;  // ISA standard sea level
+
+bool starts_with(const std::string& s, const std::string& p) {
+  return s.rfind(p, 0) == 0;
+}
+bool ends_with(const std::string& s, const std::string& p) {
+  return s.size() >= p.size() && s.compare(s.size() - p.size(), p.size(), p) == 0;
+}
+
+// The columns the 3D view reads (docs/report.md, the data contract): positions in N, attitude
+// angles, riser tension, inflation and canopy size. Rates of them are plots only.
+bool is_replay_column(const std::string& c) {
+  if (c.find("_rate") != std::string::npos || c.find("_dot") != std::string::npos) return false;
+  const bool position = starts_with(c, "r_N") && c.find("_N_") != std::string::npos &&
+                        (ends_with(c, "_x_m") || ends_with(c, "_y_m") || ends_with(c, "_z_m"));
+  if (position) return true;
+  for (const char* p :
+       {"riser_tension", "f_inf", "canopy_radius", "canopy_height", "pitch_par", "yaw_par",
+        "theta_pay_deg", "psi_pay_deg", "phi_pay_deg", "L1_minus_Lcm", "Lcm"}) {
+    if (starts_with(c, p)) return true;
+  }
+  return false;
+}
+
+// Keys of a JSON object the page needs: missing or of the wrong type is an input error.
+const nlohmann::json& require(const nlohmann::json& j, const char* key,
+                              nlohmann::json::value_t type, const std::string& name,
+                              const std::string& where) {
+  const auto it = j.find(key);
+  const bool ok =
+      it != j.end() &&
+      (it->type() == type || (type == nlohmann::json::value_t::number_float && it->is_number()));
+  if (!ok) {
+    throw ReportInputError(fmt::format("{}: expected key '{}{}' ({}); {}", name, where, key,
+                                       nlohmann::json(type).type_name(),
+                                       it == j.end() ? "it is missing" : "it has another type"));
+  }
+  return *it;
+}
+
+// The canopy suffixes of the data contract: none for a single canopy, "_<name>" in a cluster.
+std::vector<std::string> canopy_suffixes(const nlohmann::json& summary) {
+  std::vector<std::string> s;
+  if (!summary.contains("canopies")) return {""};
+  for (const auto& c : summary["canopies"])
+    s.push_back(fmt::format("_{}", c["name"].get<std::string>()));
+  return s;
+}
+
+double rounded(double v, int digits) {
+  if (!std::isfinite(v)) return v;
+  return std::strtod(fmt::format("{:.{}g}", v, digits).c_str(), nullptr);
+}
+
+// Sea-level equivalent rate of descent: vertical speed at touchdown scaled by sqrt(rho/rho_SL)
+// with the density where the payload landed (the last row), the usual figure of merit.
+nlohmann::json derived_numbers(const nlohmann::json& summary, const NumericTable& h) {
+  nlohmann::json d = nlohmann::json::object();
+  const int rho_col = h.find("density_payload_kg_per_m3");
+  const int vx_col = h.find("vx0_m_per_s");
+  double vertical = std::numeric_limits<double>::quiet_NaN();
+  const auto& td = summary["metrics"].value("touchdown", nlohmann::json());
+  if (td.is_object() && td.contains("vertical_speed_m_per_s")) {
+    vertical = td["vertical_speed_m_per_s"].get<double>();
+  } else if (vx_col >= 0 && h.rows() > 0) {
+    vertical = -h.columns[vx_col].back();
+  }
+  d["final_vertical_speed_m_per_s"] = vertical;
+  if (rho_col >= 0 && h.rows() > 0) {
+    const double rho = h.columns[rho_col].back();
+    d["final_density_kg_per_m3"] = rho;
+    d["rod_sea_level_m_per_s"] = vertical * std::sqrt(rho / kSeaLevelDensity_kg_per_m3);
+  }
+  return d;
+}
+
+}  // namespace
+
+void validate_summary(const nlohmann::json& s, const std::string& name) {
+  using T = nlohmann::json::value_t;
+  if (!s.is_object()) throw ReportInputError(fmt::format("{}: expected a JSON object", name));
+  const int version = s.value("format_version", kSummaryFormatVersion);
+  if (version != kSummaryFormatVersion) {
+    throw ReportInputError(fmt::format(
+        "{}: format_version {} is not the version this prps reads ({}); rerun the scenario with "
+        "this prps",
+        name, version, kSummaryFormatVersion));
+  }
+  require(require(s, "scenario", T::object, name, ""), "name", T::string, name, "scenario.");
+  require(s, "status", T::string, name, "");
+  require(s, "metrics", T::object, name, "");
+  for (const auto& e : require(s, "events", T::array, name, "")) {
+    require(e, "name", T::string, name, "events[].");
+    require(e, "t_s", T::number_float, name, "events[].");
+  }
+  if (s.contains("canopies")) {
+    for (const auto& c : require(s, "canopies", T::array, name, "")) {
+      require(c, "name", T::string, name, "canopies[].");
+    }
+  }
+}
+
+nlohmann::json run_page_data(const nlohmann::json& summary, const NumericTable& h,
+                             const ThinningLimits& limits, const std::string& where) {
+  if (h.header.empty() || h.header.front() != "t_s") {
+    throw ReportInputError(fmt::format("{}: expected the first column to be 't_s'", where));
+  }
+  if (h.rows() == 0) throw ReportInputError(fmt::format("{}: expected at least one row", where));
+  // The bodies the page draws must be there: the payload and every canopy's riser ends.
+  std::vector<std::string> needed;
+  for (const char* axis : {"x", "y", "z"}) {
+    needed.push_back(fmt::format("r_NO1_N_{}_m", axis));
+    for (const std::string& s : canopy_suffixes(summary)) {
+      needed.push_back(fmt::format("r_NJ1{}_N_{}_m", s, axis));
+      needed.push_back(fmt::format("r_NJ2{}_N_{}_m", s, axis));
+    }
+  }
+  for (const std::string& c : needed) {
+    if (h.find(c) < 0) {
+      throw ReportInputError(fmt::format(
+          "{}: expected the column '{}' (docs/report.md lists the columns the replay draws)", where,
+          c));
+    }
+  }
+
+  nlohmann::json d;
+  d["kind"] = "run";
+  d["summary"] = summary;
+  d["derived"] = derived_numbers(summary, h);
+  d["columns"] = nlohmann::json(std::vector<std::string>(h.header.begin() + 1, h.header.end()));
+
+  // Replay frames: the same rows for every column, values exactly as in history.csv.
+  const std::vector<std::size_t> frames = strided_rows(h.rows(), limits.max_frames);
+  nlohmann::json replay = nlohmann::json::object();
+  for (std::size_t j = 0; j < h.header.size(); ++j) {
+    if (j > 0 && !is_replay_column(h.header[j])) continue;
+    nlohmann::json col = nlohmann::json::array();
+    for (const std::size_t i : frames) col.push_back(h.columns[j][i]);
+    replay[h.header[j]] = std::move(col);
+  }
+  d["replay"] = std::move(replay);
+
+  // Plot series: each column keeps its own min/max rows, indices into the time column.
+  nlohmann::json series = nlohmann::json::object();
+  for (std::size_t j = 1; j < h.header.size(); ++j) {
+    const auto& only = limits.plot_columns;
+    if (!only.empty() && std::find(only.begin(), only.end(), h.header[j]) == only.end()) continue;
+    const std::vector<std::size_t> rows = min_max_rows(h.columns[j], limits.plot_buckets);
+    nlohmann::json y = nlohmann::json::array();
+    for (const std::size_t i : rows) y.push_back(rounded(h.columns[j][i], limits.plot_digits));
+    series[h.header[j]] = {{"i", rows}, {"y", std::move(y)}};
+  }
+  d["plots"] = {{"t", h.columns[0]}, {"series", std::move(series)}};
+  return d;
+}
+
+nlohmann::json read_run_page_data(const std::string& run_dir, const ThinningLimits& limits) {
+  const std::filesystem::path dir(run_dir);
+  const std::string summary_file = (dir / "summary.json").string();
+  const std::string history_file = (dir / "history.csv").string();
+  if (!std::filesystem::exists(history_file)) {
+    throw ReportInputError(fmt::format(
+        "{}: no history.csv; expected a run folder written by `prps run` (history.csv and "
+        "summary.json) or a Monte Carlo folder (runs.csv and statistics.json)",
+        run_dir));
+  }
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(read_text_file(summary_file, "the run summary of `prps run`"));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ReportInputError(fmt::format("{}: not valid JSON ({})", summary_file, e.what()));
+  }
+  validate_summary(summary, summary_file);
+  const NumericTable h = to_numeric(read_csv_file(history_file), history_file);
+  return run_page_data(summary, h, limits, history_file);
+}
+
+}  // namespace prps::report

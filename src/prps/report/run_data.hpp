@@ -1,0 +1,37 @@
+#pragma once
+// What the page of one run needs, as one JSON value: the summary (validated), a few derived
+// numbers, the replay frames (strided rows of the columns the 3D view draws, exact values) and
+// the plot series (every column, min/max-thinned, rounded for display).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "prps/report/csv_table.hpp"
+
+namespace prps::report {
+
+/// The summary.json format this prps reads and writes.
+inline constexpr int kSummaryFormatVersion = 1;
+
+struct ThinningLimits {
+  std::size_t max_frames = 1500;   // replay frames (rows of history.csv, evenly strided)
+  std::size_t plot_buckets = 600;  // per column: at most 2 rows per bucket, min and max
+  int plot_digits = 7;             // significant digits of the plotted values
+  /// Columns to plot (empty: every column); the replay's columns are always embedded.
+  std::vector<std::string> plot_columns;
+};
+
+/// Checks the keys the page reads; throws ReportInputError naming `name` and the key.
+void validate_summary(const nlohmann::json& summary, const std::string& name);
+
+/// The page data of a run; `where` names the run (folder) in messages. Throws ReportInputError
+/// when the history lacks the columns the summary or the data contract promises.
+nlohmann::json run_page_data(const nlohmann::json& summary, const NumericTable& history,
+                             const ThinningLimits& limits, const std::string& where);
+
+/// Reads RUN_DIR/summary.json and RUN_DIR/history.csv and returns their page data.
+nlohmann::json read_run_page_data(const std::string& run_dir, const ThinningLimits& limits);
+
+}  // namespace prps::report
