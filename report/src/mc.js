@@ -36,10 +36,10 @@ function footprint(container, data, t, width, onRun) {
   const replayed = t.ok.filter((r) => data.replays[String(r[t.col("run")])]);
   const facets = [{ scale: "x", auto: false }, { scale: "y", auto: false }];
   const series = [null,
-    { label: "landing points", stroke: "#1f77b4", fill: "#1f77b488", facets, paths: () => null, points: { show: true, size: 6 } },
+    { label: "landing points", stroke: "#1f77b4", fill: "#1f77b488", facets, paths: uPlot.paths.points(), points: { show: false, size: 6, width: 1 } },
     ...ellipses.map((e, i) => ({ label: `${e.sigma}σ`, stroke: ["#2ca02c", "#ff7f0e", "#d62728"][i % 3], width: 1.5, facets,
       paths: uPlot.paths.linear(), points: { show: false } })),
-    { label: "replayed (click a table row)", stroke: "#000", fill: "#0000", facets, paths: () => null, points: { show: true, size: 10, width: 1.5 } }];
+    { label: "replayed (click one, or a table row)", stroke: "#000", fill: "#0000", facets, paths: uPlot.paths.points(), points: { show: false, size: 11, width: 1.5 } }];
   const plotData = [null, [east, north], ...ellipses.map((e) => [e.east_m, e.north_m]),
     [replayed.map((r) => r[t.col("landing_east_m")]), replayed.map((r) => r[t.col("landing_north_m")])]];
   const height = 460;
@@ -66,7 +66,7 @@ function footprint(container, data, t, width, onRun) {
   });
 }
 
-function histogram(container, name, values, width, stats) {
+function histogram(container, name, values, stats) {
   const n = values.length;
   if (n === 0) return;
   const lo = Math.min(...values), hi = Math.max(...values);
@@ -83,15 +83,15 @@ function histogram(container, name, values, width, stats) {
     el("p", { class: "stat-line" }, `mean ${num(s.mean)} · σ ${num(s.std)} · p99 ${num(s.p99)} · max ${num(s.max)} (run ${s.max_run ?? "–"})`),
     box));
   new uPlot({
-    width, height: 190, legend: { show: false },
-    scales: { x: { time: false, range: () => [lo - w, hi + w] } },
-    axes: [{ values: (u, v) => v.map((x) => num(x, 3)) }, { label: "runs", size: 45 }],
+    width: Math.max(260, box.clientWidth - 10), height: 190, legend: { show: false },
+    scales: { x: { time: false, range: () => [lo - w, hi + w] }, y: { range: () => [0, Math.max(...counts) * 1.15] } },
+    axes: [{ space: 70, values: (u, v) => v.map((x) => num(x, 3)) }, { label: "runs", size: 45 }],
     series: [{}, { stroke: "#1f77b4", fill: "#1f77b466", paths: uPlot.paths.bars({ size: [1, Infinity], align: 0 }), points: { show: false } }],
   }, [centres, counts], box);
 }
 
 function worstTables(container, data, t, onRun) {
-  const cells = Object.entries(data.worst).map(([stat, runs]) => el("div", { class: "worst" },
+  const cells = data.worst.map(({ statistic: stat, runs }) => el("div", { class: "worst" },
     el("h4", {}, `Worst by ${label(stat)}`),
     el("table", { class: "runs worst-table", "data-statistic": stat },
       el("tr", {}, el("th", {}, "run"), el("th", {}, `${label(stat)} [${unitOf(stat)}]`)),
@@ -141,8 +141,7 @@ export function mountMc(app, data, onView) {
   footprint(app, data, t, width, showRun);
   const grid = el("div", { class: "histogram-grid" });
   app.append(el("section", {}, el("h2", {}, "Loads and landing speeds"), grid));
-  const hw = Math.max(300, Math.floor(width / 2) - 24);
-  for (const name of HISTOGRAMS) if (t.col(name) >= 0) histogram(grid, name, t.values(name), hw, s.outcomes);
+  for (const name of HISTOGRAMS) if (t.col(name) >= 0) histogram(grid, name, t.values(name), s.outcomes);
   worstTables(app, data, t, showRun);
   allRuns(app, data, t, showRun);
   app.append(runBox);

@@ -135,7 +135,7 @@ bool is_mc_folder(const std::string& dir) {
 
 ThinningLimits mc_replay_limits() {
   ThinningLimits l;
-  l.max_frames = 400;
+  l.max_frames = 250;
   l.plot_buckets = 150;
   l.plot_digits = 6;
   l.plot_columns = {"r_NO1_N_x_m",     "speed_payload_m_per_s",  "vx0_m_per_s",
@@ -163,12 +163,12 @@ nlohmann::json mc_page_data(const std::string& dir, const McReportOptions& o) {
   const int status_col = column_of(table, "status", runs_file);
 
   // The worst runs of each statistic, and the set of runs to replay (each once).
-  nlohmann::json worst = nlohmann::json::object();
+  nlohmann::json worst = nlohmann::json::array();  // in kWorstStatistics order
   std::set<long> chosen;
   for (const char* s : kWorstStatistics) {
     const std::vector<long> runs = worst_runs(
         table, run_col, status_col, column_of(table, s, runs_file), o.worst_per_statistic);
-    worst[s] = runs;
+    worst.push_back({{"statistic", s}, {"runs", runs}});
     chosen.insert(runs.begin(), runs.end());
   }
   const mc::Campaign c = mc::load_campaign(campaign_path(stats, o, stats_file));

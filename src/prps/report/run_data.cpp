@@ -1,5 +1,6 @@
 #include "prps/report/run_data.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -24,10 +25,12 @@ bool ends_with(const std::string& s, const std::string& p) {
 }
 
 // The columns the 3D view reads (docs/report.md, the data contract): positions in N, attitude
-// angles, riser tension, inflation and canopy size. Rates of them are plots only.
+// angles, riser tension, inflation and canopy size (not the riser's CG, which it does not
+// draw). Rates of them are plots only.
 bool is_replay_column(const std::string& c) {
   if (c.find("_rate") != std::string::npos || c.find("_dot") != std::string::npos) return false;
-  const bool position = starts_with(c, "r_N") && c.find("_N_") != std::string::npos &&
+  const bool position = starts_with(c, "r_N") && !starts_with(c, "r_NO2") &&
+                        c.find("_N_") != std::string::npos &&
                         (ends_with(c, "_x_m") || ends_with(c, "_y_m") || ends_with(c, "_z_m"));
   if (position) return true;
   for (const char* p :
@@ -156,17 +159,36 @@ nlohmann::json run_page_data(const nlohmann::json& summary, const NumericTable& 
   }
   d["replay"] = std::move(replay);
 
-  // Plot series: each column keeps its own min/max rows, indices into the time column.
-  nlohmann::json series = nlohmann::json::object();
+  // Plot series: each column keeps its own min/max rows; the times are those of the rows any
+  // column kept, and each series indexes into them.
+  std::vector<std::string> plotted;
+  std::vector<std::vector<std::size_t>> kept;
+  std::vector<char> used(h.rows(), 0);
   for (std::size_t j = 1; j < h.header.size(); ++j) {
     const auto& only = limits.plot_columns;
     if (!only.empty() && std::find(only.begin(), only.end(), h.header[j]) == only.end()) continue;
-    const std::vector<std::size_t> rows = min_max_rows(h.columns[j], limits.plot_buckets);
-    nlohmann::json y = nlohmann::json::array();
-    for (const std::size_t i : rows) y.push_back(rounded(h.columns[j][i], limits.plot_digits));
-    series[h.header[j]] = {{"i", rows}, {"y", std::move(y)}};
+    plotted.push_back(h.header[j]);
+    kept.push_back(min_max_rows(h.columns[j], limits.plot_buckets));
+    for (const std::size_t i : kept.back()) used[i] = 1;
   }
-  d["plots"] = {{"t", h.columns[0]}, {"series", std::move(series)}};
+  std::vector<std::size_t> slot(h.rows(), 0);
+  nlohmann::json t = nlohmann::json::array();
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    if (!used[i]) continue;
+    slot[i] = t.size();
+    t.push_back(h.columns[0][i]);
+  }
+  nlohmann::json series = nlohmann::json::object();
+  for (std::size_t s = 0; s < plotted.size(); ++s) {
+    const std::vector<double>& col = h.columns[static_cast<std::size_t>(h.find(plotted[s]))];
+    nlohmann::json idx = nlohmann::json::array(), y = nlohmann::json::array();
+    for (const std::size_t i : kept[s]) {
+      idx.push_back(slot[i]);
+      y.push_back(rounded(col[i], limits.plot_digits));
+    }
+    series[plotted[s]] = {{"i", std::move(idx)}, {"y", std::move(y)}};
+  }
+  d["plots"] = {{"t", std::move(t)}, {"series", std::move(series)}};
   return d;
 }
 

@@ -1,0 +1,60 @@
+// Browser test of a Monte Carlo report:
+//   node mc_page.test.mjs REPORT.html MC_DIR PRPS CAMPAIGN [SCREENSHOT.png]
+// No console errors; every run of runs.csv listed; the worst-run tables; the footprint and the
+// histograms drawn; a click on the worst run K replays it, and its bodies equal the history of
+// `PRPS mc CAMPAIGN --only K` (the same code path) to 1e-6 m.
+import { execFileSync } from "node:child_process";
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { checker, openReport, parseHistory, screenshotDeviation } from "./browser.mjs";
+
+const [file, mcDir, prps, campaign, shot] = process.argv.slice(2);
+const { check, done } = checker(`mc page ${mcDir}`);
+const runs = readFileSync(join(mcDir, "runs.csv"), "utf8").trim().split("\n").length - 1;
+const report = await openReport(file);
+const { page, errors } = report;
+try {
+  const listed = await page.locator("table.all-runs-table tr").count() - 1;
+  check(listed === runs, `${listed} runs listed, runs.csv has ${runs}`);
+  const worst = await page.locator("table.worst-table").count();
+  check(worst >= 6, `${worst} worst-run tables`);
+  const histograms = await page.locator(".histogram .uplot").count();
+  check(histograms >= 6, `${histograms} histograms drawn`);
+  const fp = await page.locator(".footprint canvas").screenshot();
+  const dev = await screenshotDeviation(page, fp);
+  check(dev > 2, `the footprint is not blank (pixel standard deviation ${dev.toFixed(1)})`);
+  const ellipses = await page.evaluate(() => window.prpsReport.data.ellipses.length);
+  check(ellipses === 3, "1-, 2- and 3-sigma ellipses");
+
+  // Click the first run of the first worst table: its replay appears below.
+  const first = page.locator("table.worst-table tr.replayable").first();
+  const k = Number(await first.locator("td").first().textContent());
+  await first.click();
+  await page.waitForSelector(".mc-run .replay-view canvas", { timeout: 10000 });
+  const title = await page.locator(".mc-run-title").textContent();
+  check(title.includes(`run ${k}`), `clicking run ${k} replays it ("${title}")`);
+  const panels = await page.locator(".mc-run .plot-panel").count();
+  const groups = await page.evaluate(() => window.prpsReport.groups().length);
+  check(panels === groups && panels > 0, `${panels} plot panels in the replay, ${groups} groups`);
+  const only = mkdtempSync(join(tmpdir(), "prps-report-only-"));
+  execFileSync(prps, ["mc", campaign, "-o", only, "--only", String(k)], { stdio: "ignore" });
+  const h = parseHistory(readFileSync(join(only, `run_${k}`, "history.csv"), "utf8"));
+  rmSync(only, { recursive: true, force: true });
+  const times = await page.evaluate(() => window.prpsReport.frameTimes());
+  let worstDiff = 0;
+  for (const t of [times[1], times[Math.floor(times.length / 2)], times[times.length - 1]]) {
+    const row = h.cols.t_s.indexOf(t);
+    const got = await page.evaluate((tt) => window.prpsReport.bodyPositions(tt), t);
+    const want = (p) => ["x", "y", "z"].map((a) => h.cols[`${p}_N_${a}_m`][row]);
+    const diff = (a, b) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
+    worstDiff = Math.max(worstDiff, row < 0 ? Infinity : 0, diff(got.payload, want("r_NO1")),
+      diff(got.canopies[0].j1, want("r_NJ1")), diff(got.canopies[0].j2, want("r_NJ2")));
+  }
+  check(worstDiff <= 1e-6, `run ${k} in the page equals prps mc --only ${k} to 1e-6 m (${worstDiff.toExponential(2)} m)`);
+  if (shot) writeFileSync(shot, await page.screenshot({ fullPage: true }));
+  check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+} finally {
+  await report.close();
+  done();
+}
