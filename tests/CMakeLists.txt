@@ -19,3 +19,6 @@ if(PRPS_WITH_MPI)
                    ${CMAKE_CURRENT_BINARY_DIR}/mc_mpi_equivalence
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# prps report in a real browser (issue 15).
+add_subdirectory(report)

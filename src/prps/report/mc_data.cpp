@@ -158,6 +158,7 @@ nlohmann::json mc_page_data(const std::string& dir, const McReportOptions& o) {
     throw ReportInputError(
         fmt::format("{}: expected an object with the key 'outcomes'", stats_file));
   }
+  const std::string campaign_file = campaign_path(stats, o, stats_file);
   const CsvTable table = read_csv_file(runs_file);
   const int run_col = column_of(table, "run", runs_file);
   const int status_col = column_of(table, "status", runs_file);
@@ -171,7 +172,7 @@ nlohmann::json mc_page_data(const std::string& dir, const McReportOptions& o) {
     worst.push_back({{"statistic", s}, {"runs", runs}});
     chosen.insert(runs.begin(), runs.end());
   }
-  const mc::Campaign c = mc::load_campaign(campaign_path(stats, o, stats_file));
+  const mc::Campaign c = mc::load_campaign(campaign_file);
   nlohmann::json replays = nlohmann::json::object();
   for (const long k : chosen) {
     const auto row = std::find_if(table.rows.begin(), table.rows.end(), [&](const auto& r) {

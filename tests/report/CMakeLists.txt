@@ -1,0 +1,28 @@
+# Browser tests of `prps report` (report/test/): headless Chromium opens the reports of a short
+# end-to-end run, a hand-made three-canopy run and a small campaign from disk. Chromium, Node.js
+# and playwright-core come from `make deps` (Makefile).
+set(PRPS_REPORT_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+set(PRPS_REPORT_JS_TESTS ${PROJECT_SOURCE_DIR}/report/test)
+
+add_test(NAME report_fixtures
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/make_fixtures.sh $<TARGET_FILE:prps> ${PRPS_NODE}
+                 ${PROJECT_SOURCE_DIR} ${PRPS_REPORT_TEST_DIR})
+set_tests_properties(report_fixtures PROPERTIES FIXTURES_SETUP prps_report TIMEOUT 60)
+
+add_test(NAME report_browser_run
+         COMMAND ${PRPS_NODE} ${PRPS_REPORT_JS_TESTS}/run_page.test.mjs
+                 ${PRPS_REPORT_TEST_DIR}/run/report.html ${PRPS_REPORT_TEST_DIR}/run
+                 ${PRPS_REPORT_TEST_DIR}/run/screenshot.png)
+add_test(NAME report_browser_cluster
+         COMMAND ${PRPS_NODE} ${PRPS_REPORT_JS_TESTS}/run_page.test.mjs
+                 ${PRPS_REPORT_TEST_DIR}/cluster/report.html ${PRPS_REPORT_TEST_DIR}/cluster
+                 ${PRPS_REPORT_TEST_DIR}/cluster/screenshot.png)
+add_test(NAME report_browser_mc
+         COMMAND ${PRPS_NODE} ${PRPS_REPORT_JS_TESTS}/mc_page.test.mjs
+                 ${PRPS_REPORT_TEST_DIR}/mc/report.html ${PRPS_REPORT_TEST_DIR}/mc
+                 $<TARGET_FILE:prps> ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign.toml
+                 ${PRPS_REPORT_TEST_DIR}/mc/screenshot.png)
+# One Chromium at a time: each takes most of a core while it renders without a GPU.
+set_tests_properties(report_browser_run report_browser_cluster report_browser_mc PROPERTIES
+                     FIXTURES_REQUIRED prps_report RESOURCE_LOCK prps_chromium TIMEOUT 60
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,76 @@
+// The report's data preparation: thinning keeps every peak and gap edge, CSV reading is
+// strict, and the page template is filled without its inserted text ever being searched.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "prps/report/csv_table.hpp"
+#include "prps/report/decimate.hpp"
+#include "prps/report/report_error.hpp"
+#include "prps/report/report_page.hpp"
+
+namespace prps::report {
+namespace {
+
+TEST(Decimate, StridedRowsKeepFirstAndLast) {
+  const auto rows = strided_rows(10001, 1500);
+  EXPECT_LE(rows.size(), 1501u);
+  EXPECT_EQ(rows.front(), 0u);
+  EXPECT_EQ(rows.back(), 10000u);
+  EXPECT_EQ(strided_rows(7, 1500).size(), 7u);
+}
+
+TEST(Decimate, MinMaxRowsKeepEveryPeakAndGapEdge) {
+  std::vector<double> y(20000);
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = std::sin(0.01 * static_cast<double>(i));
+  y[12345] = 50.0;  // a one-row spike
+  y[777] = -50.0;
+  for (std::size_t i = 15000; i < 16000; ++i) y[i] = std::numeric_limits<double>::quiet_NaN();
+  const auto rows = min_max_rows(y, 600);
+  EXPECT_LE(rows.size(), 2u * 600 + 6);
+  EXPECT_TRUE(std::is_sorted(rows.begin(), rows.end()));
+  for (const std::size_t must : {0u, 777u, 12345u, 14999u, 15000u, 15999u, 16000u, 19999u}) {
+    EXPECT_TRUE(std::binary_search(rows.begin(), rows.end(), must)) << must;
+  }
+  // Every slice's extremes survive: the thinned maximum of each slice equals the full one.
+  for (std::size_t b = 0; b < 600; ++b) {
+    const std::size_t lo = b * y.size() / 600, hi = (b + 1) * y.size() / 600;
+    double full = -INFINITY, kept = -INFINITY;
+    for (std::size_t i = lo; i < hi; ++i) full = std::isfinite(y[i]) ? std::max(full, y[i]) : full;
+    for (const std::size_t i : rows) {
+      if (i >= lo && i < hi && std::isfinite(y[i])) kept = std::max(kept, y[i]);
+    }
+    EXPECT_EQ(kept, full) << "slice " << b;
+  }
+}
+
+TEST(CsvTable, QuotedFieldsAndEmptyCells) {
+  const CsvTable t = parse_csv("a,b,c\n1,\"x, \"\"y\"\"\",\n", "t.csv");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0][1], "x, \"y\"");
+  EXPECT_EQ(t.rows[0][2], "");
+  const NumericTable n = to_numeric(parse_csv("a,b\n1,nan\n2,\n", "n.csv"), "n.csv");
+  EXPECT_EQ(n.columns[0][1], 2.0);
+  EXPECT_TRUE(std::isnan(n.columns[1][0]));
+  EXPECT_TRUE(std::isnan(n.columns[1][1]));
+  EXPECT_THROW(parse_csv("", "e.csv"), ReportInputError);
+}
+
+TEST(ReportPage, FillsEachPlaceholderOnce) {
+  const PageAssets a{
+      "<title>{{PRPS_TITLE}}</title><style>/*{{PRPS_CSS}}*/</style>"
+      "<script type=\"application/json\">{{PRPS_DATA}}</script>"
+      "<script>/*{{PRPS_JS}}*/</script>",
+      "b{}", "let s = '{{PRPS_DATA}}';"};
+  const std::string page = render_page(a, {{"x", "</script>/*{{PRPS_JS}}*/"}}, "a<b");
+  EXPECT_EQ(page,
+            "<title>a&lt;b</title><style>b{}</style>"
+            "<script type=\"application/json\">{\"x\":\"<\\/script>/*{{PRPS_JS}}*/\"}</script>"
+            "<script>let s = '{{PRPS_DATA}}';</script>");
+}
+
+}  // namespace
+}  // namespace prps::report

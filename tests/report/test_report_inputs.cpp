@@ -1,0 +1,188 @@
+// `prps report` on input it cannot use: exit code 2, a message naming the file and what was
+// expected, and no report written (docs/cli.md); and on a minimal valid run folder, one page
+// with nothing fetched from elsewhere.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace prps::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// A two-row run folder with the columns the replay needs, in a fresh folder per test.
+class ReportInputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    run_ = fs::temp_directory_path() / fmt::format("prps_report_{}_{}", info->name(), ::getpid());
+    fs::remove_all(run_);
+    fs::create_directories(run_);
+    spit(run_ / "history.csv", history_);
+    spit(run_ / "summary.json", summary_.dump(2));
+  }
+  void TearDown() override { fs::remove_all(run_); }
+
+  // Runs `prps report DIR`; keeps stderr in err_ and returns the exit code.
+  int report(const fs::path& dir) {
+    const fs::path log = run_.string() + ".err";
+    const std::string cmd = fmt::format("'{}' report '{}' > /dev/null 2> '{}'", PRPS_CLI_PATH,
+                                        dir.string(), log.string());
+    const int status = std::system(cmd.c_str());
+    err_ = slurp(log);
+    fs::remove(log);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  // Nothing was written: no page and no temporary of one.
+  void expect_no_page() {
+    for (const auto& e : fs::directory_iterator(run_)) {
+      EXPECT_EQ(e.path().filename().string().find("report.html"), std::string::npos) << e.path();
+    }
+  }
+
+  fs::path run_;
+  std::string err_;
+  std::string history_ =
+      "t_s,r_NO1_N_x_m,r_NO1_N_y_m,r_NO1_N_z_m,r_NJ1_N_x_m,r_NJ1_N_y_m,r_NJ1_N_z_m,"
+      "r_NJ2_N_x_m,r_NJ2_N_y_m,r_NJ2_N_z_m,riser_tension_N\n"
+      "0,100,0,0,125,0,0,145,0,0,0\n"
+      "0.5,99,0.5,0,124,0.5,0,144,0.5,0,1000\n";
+  nlohmann::json summary_ = {{"format_version", 1},
+                             {"scenario", {{"name", "tiny"}, {"file", "tiny.toml"}}},
+                             {"status", "completed"},
+                             {"message", "</script><b>not markup</b>"},
+                             {"metrics", nlohmann::json::object()},
+                             {"events", {{{"name", "line_stretch"}, {"t_s", 0.25}}}}};
+};
+
+TEST_F(ReportInputTest, MinimalRunGivesOneSelfContainedPage) {
+  ASSERT_EQ(report(run_), 0) << err_;
+  const std::string page = slurp(run_ / "report.html");
+  EXPECT_EQ(page.rfind("<!doctype html>", 0), 0u);
+  // Inlined: no script, style or image is loaded from a file or the network.
+  EXPECT_EQ(page.find("<script src"), std::string::npos);
+  EXPECT_EQ(page.find("<link "), std::string::npos);
+  // The summary's text cannot end the data element early.
+  EXPECT_EQ(page.find("</script><b>"), std::string::npos);
+  EXPECT_NE(page.find("<\\/script><b>"), std::string::npos);
+}
+
+TEST_F(ReportInputTest, FolderWithoutHistory) {
+  fs::remove(run_ / "history.csv");
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("no history.csv; expected a run folder"), std::string::npos) << err_;
+  expect_no_page();
+}
+
+TEST_F(ReportInputTest, NotAFolder) {
+  EXPECT_EQ(report(run_ / "nothing"), 2);
+  EXPECT_NE(err_.find("not a folder"), std::string::npos) << err_;
+}
+
+TEST_F(ReportInputTest, TruncatedHistoryNamesTheFile) {
+  spit(run_ / "history.csv", history_.substr(0, history_.size() - 9));
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("history.csv: the last line has no line break (truncated file?)"),
+            std::string::npos)
+      << err_;
+  expect_no_page();
+}
+
+TEST_F(ReportInputTest, ShortRowNamesTheLine) {
+  spit(run_ / "history.csv", history_ + "1,98\n");
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("history.csv:4: expected 11 fields as in the header, found 2"),
+            std::string::npos)
+      << err_;
+  expect_no_page();
+}
+
+TEST_F(ReportInputTest, FieldThatIsNotANumber) {
+  spit(run_ / "history.csv", history_ + "1,98,x,0,123,1,0,143,1,0,5\n");
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("history.csv:4: column 'r_NO1_N_y_m': 'x' is not a number"),
+            std::string::npos)
+      << err_;
+}
+
+TEST_F(ReportInputTest, SummaryOfAnotherVersion) {
+  summary_["format_version"] = 2;
+  spit(run_ / "summary.json", summary_.dump());
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("summary.json: format_version 2 is not the version this prps reads (1)"),
+            std::string::npos)
+      << err_;
+  expect_no_page();
+}
+
+TEST_F(ReportInputTest, SummaryMissingAKey) {
+  summary_.erase("status");
+  spit(run_ / "summary.json", summary_.dump());
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("summary.json: expected key 'status' (string); it is missing"),
+            std::string::npos)
+      << err_;
+}
+
+TEST_F(ReportInputTest, SummaryEventWithoutTime) {
+  summary_["events"][0].erase("t_s");
+  spit(run_ / "summary.json", summary_.dump());
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("expected key 'events[].t_s' (number)"), std::string::npos) << err_;
+}
+
+TEST_F(ReportInputTest, SummaryNotJson) {
+  spit(run_ / "summary.json", "{\"status\": ");
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("summary.json: not valid JSON"), std::string::npos) << err_;
+}
+
+TEST_F(ReportInputTest, CanopyOfTheSummaryWithoutColumns) {
+  summary_["canopies"] = {{{"name", "main1"}}};
+  spit(run_ / "summary.json", summary_.dump());
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("expected the column 'r_NJ1_main1_N_x_m'"), std::string::npos) << err_;
+}
+
+TEST_F(ReportInputTest, FailedRerunKeepsTheEarlierPage) {
+  ASSERT_EQ(report(run_), 0) << err_;
+  const std::string before = slurp(run_ / "report.html");
+  spit(run_ / "history.csv", history_ + "1,9");
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_EQ(slurp(run_ / "report.html"), before);
+}
+
+TEST_F(ReportInputTest, CampaignFolderWhoseCampaignIsGone) {
+  spit(run_ / "runs.csv", "run,seed,status\n0,1,ground\n");
+  spit(run_ / "statistics.json",
+       R"({"campaign": "c", "campaign_file": "/nonexistent/c.toml", "outcomes": {}})");
+  EXPECT_EQ(report(run_), 2);
+  EXPECT_NE(err_.find("statistics.json: the campaign file '/nonexistent/c.toml' does not exist"),
+            std::string::npos)
+      << err_;
+  expect_no_page();
+}
+
+}  // namespace
+}  // namespace prps::report
