@@ -20,6 +20,8 @@ function start() {
   api.frameTimes = () => runApi().replay.bodies.t.slice();
   api.groups = () => runApi().plots.groups.map((g) => ({ name: g.name, columns: g.columns.slice() }));
   api.setTime = (t) => runApi().replay.setTime(t);
+  api.drawn = () => Boolean(current && current.replay && current.replay.drawn);
+  api.drawnAtMs = () => (api.drawn() ? current.replay.drawnAtMs : null);
   if (data.kind === "mc") {
     const mc = mountMc(app, data, (view) => { current = view; });
     api.showRun = (k) => mc.showRun(k);
@@ -28,6 +30,7 @@ function start() {
     current = mountRun(app, data);
   }
   api.loadTimeMs = performance.now() - t0;
+  api.readyAtMs = performance.now();  // since navigation start
   api.ready = true;
   document.body.dataset.ready = "true";
 }

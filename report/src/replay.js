@@ -37,7 +37,11 @@ export class Replay {
     this.setTime(this.t);
     this.resetView();
     this.lastFrame = performance.now();
-    this.renderer.setAnimationLoop(() => this.tick());
+    this.drawn = false;
+    // Shaders compile in the background (KHR_parallel_shader_compile where the GPU has it), so
+    // the rest of the page is usable while a software renderer takes its second to build them.
+    const loop = () => this.renderer.setAnimationLoop(() => this.tick());
+    this.renderer.compileAsync(this.scene, this.camera).then(loop, loop);
   }
 
   /** Calls f(t) whenever the replay time changes (slider, play, seek). */
@@ -68,7 +72,7 @@ export class Replay {
 
   buildScene() {
     const width = this.view.clientWidth || 900, height = this.view.clientHeight || 520;
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
     this.renderer.setSize(width, height);
     this.view.append(this.renderer.domElement);
@@ -133,7 +137,7 @@ export class Replay {
     const p = this.bodies.payload;
     const geometry = new THREE.CylinderGeometry(p.diameter / 2, p.diameter / 2, p.length, 32);
     geometry.rotateZ(-Math.PI / 2);  // the cylinder's axis along the body's X_B1
-    this.payload = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: 0xe8e2d0, roughness: 0.6 }));
+    this.payload = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: 0xe8e2d0, side: THREE.DoubleSide }));
     this.scene.add(this.payload);
   }
 
@@ -143,7 +147,7 @@ export class Replay {
     const riser = new THREE.Mesh(riserGeometry, new THREE.MeshBasicMaterial({ color: TAUT.clone(), transparent: true }));
     const group = new THREE.Group();  // at J2, y along X_B3
     const dome = new THREE.Mesh(new THREE.SphereGeometry(1, 40, 16, 0, 2 * Math.PI, 0, Math.PI / 2),
-      new THREE.MeshStandardMaterial({ color: 0xf28e2b, side: THREE.DoubleSide, roughness: 0.8 }));
+      new THREE.MeshLambertMaterial({ color: 0xf28e2b, side: THREE.DoubleSide }));
     const linePts = [];
     for (let i = 0; i < 16; i++) {
       const a = (2 * Math.PI * i) / 16;
@@ -273,6 +277,8 @@ export class Replay {
     this.controls.update();
     this.renderer.render(this.scene, this.camera);
     this.labels.render(this.scene, this.camera);
+    if (!this.drawn) this.drawnAtMs = performance.now();
+    this.drawn = true;
   }
 
   resize() {

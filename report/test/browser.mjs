@@ -27,8 +27,11 @@ export async function openReport(file, { width = 1280, height = 900 } = {}) {
   await page.goto(url, { waitUntil: "load" });
   await page.waitForFunction(() => window.prpsReport && window.prpsReport.ready, null, { timeout: 20000 });
   const openMs = Date.now() - t0;
+  // The 3D view draws once its shaders are compiled, shortly after the page is usable.
+  await page.waitForFunction(() => window.prpsReport.kind === "mc" || window.prpsReport.drawn(), null, { timeout: 20000 });
+  const drawnMs = Date.now() - t0;
   return {
-    page, errors, openMs,
+    page, errors, openMs, drawnMs,
     async close() { await context.close(); rmSync(profile, { recursive: true, force: true }); },
   };
 }
