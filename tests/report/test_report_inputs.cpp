@@ -61,6 +61,13 @@ class ReportInputTest : public ::testing::Test {
     }
   }
 
+  // `prps report` rejects the folder: exit code 2, `message` in stderr, nothing written.
+  void expect_rejected(const std::string& message, const fs::path& dir = {}) {
+    EXPECT_EQ(report(dir.empty() ? run_ : dir), 2);
+    EXPECT_NE(err_.find(message), std::string::npos) << err_;
+    expect_no_page();
+  }
+
   fs::path run_;
   std::string err_;
   std::string history_ =
@@ -90,79 +97,60 @@ TEST_F(ReportInputTest, MinimalRunGivesOneSelfContainedPage) {
 
 TEST_F(ReportInputTest, FolderWithoutHistory) {
   fs::remove(run_ / "history.csv");
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("no history.csv; expected a run folder"), std::string::npos) << err_;
-  expect_no_page();
+  expect_rejected("no history.csv; expected a run folder");
 }
 
 TEST_F(ReportInputTest, NotAFolder) {
-  EXPECT_EQ(report(run_ / "nothing"), 2);
-  EXPECT_NE(err_.find("not a folder"), std::string::npos) << err_;
+  expect_rejected("not a folder", run_ / "nothing");
 }
 
 TEST_F(ReportInputTest, TruncatedHistoryNamesTheFile) {
   spit(run_ / "history.csv", history_.substr(0, history_.size() - 9));
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("history.csv: the last line has no line break (truncated file?)"),
-            std::string::npos)
-      << err_;
-  expect_no_page();
+  expect_rejected("history.csv: the last line has no line break (truncated file?)");
 }
 
 TEST_F(ReportInputTest, ShortRowNamesTheLine) {
   spit(run_ / "history.csv", history_ + "1,98\n");
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("history.csv:4: expected 11 fields as in the header, found 2"),
-            std::string::npos)
-      << err_;
-  expect_no_page();
+  expect_rejected("history.csv:4: expected 11 fields as in the header, found 2");
 }
 
 TEST_F(ReportInputTest, FieldThatIsNotANumber) {
   spit(run_ / "history.csv", history_ + "1,98,x,0,123,1,0,143,1,0,5\n");
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("history.csv:4: column 'r_NO1_N_y_m': 'x' is not a number"),
-            std::string::npos)
-      << err_;
+  expect_rejected("history.csv:4: column 'r_NO1_N_y_m': 'x' is not a number");
 }
 
 TEST_F(ReportInputTest, SummaryOfAnotherVersion) {
   summary_["format_version"] = 2;
   spit(run_ / "summary.json", summary_.dump());
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("summary.json: format_version 2 is not the version this prps reads (1)"),
-            std::string::npos)
-      << err_;
-  expect_no_page();
+  expect_rejected("summary.json: format_version 2 is not the version this prps reads (1)");
 }
 
 TEST_F(ReportInputTest, SummaryMissingAKey) {
   summary_.erase("status");
   spit(run_ / "summary.json", summary_.dump());
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("summary.json: expected key 'status' (string); it is missing"),
-            std::string::npos)
-      << err_;
+  expect_rejected("summary.json: expected key 'status' (string); it is missing");
 }
 
 TEST_F(ReportInputTest, SummaryEventWithoutTime) {
   summary_["events"][0].erase("t_s");
   spit(run_ / "summary.json", summary_.dump());
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("expected key 'events[].t_s' (number)"), std::string::npos) << err_;
+  expect_rejected("expected key 'events[].t_s' (number)");
+}
+
+TEST_F(ReportInputTest, FolderWithoutSummary) {
+  fs::remove(run_ / "summary.json");
+  expect_rejected("summary.json: cannot be read (expected the run summary of `prps run`)");
 }
 
 TEST_F(ReportInputTest, SummaryNotJson) {
   spit(run_ / "summary.json", "{\"status\": ");
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("summary.json: not valid JSON"), std::string::npos) << err_;
+  expect_rejected("summary.json: not valid JSON");
 }
 
 TEST_F(ReportInputTest, CanopyOfTheSummaryWithoutColumns) {
   summary_["canopies"] = {{{"name", "main1"}}};
   spit(run_ / "summary.json", summary_.dump());
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("expected the column 'r_NJ1_main1_N_x_m'"), std::string::npos) << err_;
+  expect_rejected("expected the column 'r_NJ1_main1_N_x_m'");
 }
 
 TEST_F(ReportInputTest, FailedRerunKeepsTheEarlierPage) {
@@ -177,11 +165,7 @@ TEST_F(ReportInputTest, CampaignFolderWhoseCampaignIsGone) {
   spit(run_ / "runs.csv", "run,seed,status\n0,1,ground\n");
   spit(run_ / "statistics.json",
        R"({"campaign": "c", "campaign_file": "/nonexistent/c.toml", "outcomes": {}})");
-  EXPECT_EQ(report(run_), 2);
-  EXPECT_NE(err_.find("statistics.json: the campaign file '/nonexistent/c.toml' does not exist"),
-            std::string::npos)
-      << err_;
-  expect_no_page();
+  expect_rejected("statistics.json: the campaign file '/nonexistent/c.toml' does not exist");
 }
 
 }  // namespace
