@@ -51,10 +51,10 @@ export function discoverBodies(data) {
   // attachment and as far again, of the reference diameter.
   const g = s.payload_geometry || {};
   let length = g.length_m;
+  const j1 = canopies.length ? canopies[0].j1 : null;
   if (!length) {
-    const k = firstFinite(payload.cg[0], canopies[0].j1 ? canopies[0].j1[0] : null);
-    const d = k >= 0 ? AXES.map((_, i) => canopies[0].j1[i][k] - payload.cg[i][k]) : [1, 0, 0];
-    length = 2 * Math.hypot(...d);
+    const k = j1 ? firstFinite(payload.cg[0], j1[0]) : -1;
+    length = k >= 0 ? 2 * Math.hypot(...AXES.map((_, i) => j1[i][k] - payload.cg[i][k])) : 2 * PAYLOAD_DIAMETER_M;
   }
   payload.length = length;
   payload.diameter = g.diameter_m || PAYLOAD_DIAMETER_M;

@@ -68,6 +68,13 @@ export class Replay {
       el("label", {}, follow, " follow payload"),
       el("button", { onclick: () => this.resetView() }, "reset view"));
     container.append(el("section", { class: "replay" }, el("h2", {}, "Replay"), this.view, controls, this.readout));
+    // Space plays and pauses, unless a form field has the keyboard.
+    this.onKey = (e) => {
+      if (e.code !== "Space" || ["INPUT", "SELECT", "TEXTAREA", "BUTTON"].includes(document.activeElement.tagName)) return;
+      e.preventDefault();
+      this.toggle();
+    };
+    document.addEventListener("keydown", this.onKey);
   }
 
   buildScene() {
@@ -124,12 +131,13 @@ export class Replay {
     grid.position.set(centre.x, 0, centre.z);
     this.scene.add(grid);
     this.gridCell = cell;
-    // North: the scene's -z direction whatever the launch azimuth (nToSceneMatrix).
-    const corner = new THREE.Vector3(centre.x - size * 0.4, 0.5, centre.z + size * 0.4);
-    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, -1), corner, size * 0.12, 0xc0392b, size * 0.03, size * 0.015);
-    this.scene.add(arrow);
+    // North (the scene's -z whatever the launch azimuth, nToSceneMatrix) beside the landing point.
+    const land = pts.length ? pts[pts.length - 1] : centre;
+    const len = Math.max(30, this.bodies.payload.length * 1.5);
+    const foot = new THREE.Vector3(land.x - len, 0.5, land.z + len * 0.3);
+    this.scene.add(new THREE.ArrowHelper(new THREE.Vector3(0, 0, -1), foot, len, 0xc0392b, len * 0.25, len * 0.12));
     const n = new CSS2DObject(el("div", { class: "north-label" }, "N"));
-    n.position.copy(corner).add(new THREE.Vector3(0, 0, -size * 0.135));
+    n.position.copy(foot).add(new THREE.Vector3(0, 0, -len * 1.15));
     this.scene.add(n);
   }
 
@@ -310,6 +318,7 @@ export class Replay {
   }
 
   dispose() {
+    document.removeEventListener("keydown", this.onKey);
     this.renderer.setAnimationLoop(null);
     this.renderer.dispose();
     this.controls.dispose();

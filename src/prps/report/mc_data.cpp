@@ -70,7 +70,7 @@ std::string campaign_path(const nlohmann::json& stats, const McReportOptions& o,
     throw ReportInputError(fmt::format(
         "{}: expected the key 'campaign_file' (or give the campaign with --campaign)", stats_file));
   }
-  const std::string file = it->get<std::string>();
+  std::string file = it->get<std::string>();
   if (!fs::exists(file)) {
     throw ReportInputError(fmt::format(
         "{}: the campaign file '{}' does not exist from here; expected it to replay the worst "
