@@ -125,6 +125,12 @@ TEST_F(ReportInputTest, SummaryOfAnotherVersion) {
   expect_rejected("summary.json: format_version 2 is not the version this prps reads (1)");
 }
 
+TEST_F(ReportInputTest, SummaryWithAValueOfAnotherType) {
+  summary_["format_version"] = "1";
+  spit(run_ / "summary.json", summary_.dump());
+  expect_rejected("summary.json: unexpected content");
+}
+
 TEST_F(ReportInputTest, SummaryMissingAKey) {
   summary_.erase("status");
   spit(run_ / "summary.json", summary_.dump());

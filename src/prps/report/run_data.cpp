@@ -208,9 +208,14 @@ nlohmann::json read_run_page_data(const std::string& run_dir, const ThinningLimi
   } catch (const nlohmann::json::parse_error& e) {
     throw ReportInputError(fmt::format("{}: not valid JSON ({})", summary_file, e.what()));
   }
-  validate_summary(summary, summary_file);
   const NumericTable h = to_numeric(read_csv_file(history_file), history_file);
-  return run_page_data(summary, h, limits, history_file);
+  try {
+    validate_summary(summary, summary_file);
+    return run_page_data(summary, h, limits, history_file);
+  } catch (const nlohmann::json::exception& e) {
+    // A value of another type than prps writes (e.g. a number given as text).
+    throw ReportInputError(fmt::format("{}: unexpected content ({})", summary_file, e.what()));
+  }
 }
 
 }  // namespace prps::report
