@@ -48,6 +48,10 @@ int report_command(const ReportArgs& args) {
   } catch (const report::ReportInputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const nlohmann::json::exception& e) {
+    // A JSON value of another type than prps writes, in a file the readers did not name.
+    std::cerr << fmt::format("error: {}: unexpected JSON content ({})\n", args.dir, e.what());
+    return 2;
   }
 }
 
