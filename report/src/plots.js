@@ -65,13 +65,15 @@ function chart(container, group, plots, events, width, sync) {
   const units = [...new Set(columns.map(unitOf))];
   const series = [{ label: "t [s]", value: (u, v) => (v == null ? "–" : v.toFixed(3)) }];
   columns.forEach((c, i) => series.push({
-    label: c, scale: units.indexOf(unitOf(c)) >= 0 ? `u${units.indexOf(unitOf(c))}` : "u0",
+    label: units.indexOf(unitOf(c)) >= 2 ? `${c} (own scale)` : c, scale: units.indexOf(unitOf(c)) >= 0 ? `u${units.indexOf(unitOf(c))}` : "u0",
     stroke: PALETTE[i % PALETTE.length], width: 1.25, spanGaps: false,
     value: (u, v) => (v == null ? "–" : num(v, 6)),
   }));
   const axes = [{ label: "t [s]" }];
+  // The first two units get an axis (left, right); further ones keep their own scale, so each
+  // series still fills the height, and are read from the legend.
   units.forEach((unit, i) => axes.push({
-    scale: `u${i}`, side: i % 2 === 0 ? 3 : 1, grid: { show: i === 0 }, label: unit || "–",
+    scale: `u${i}`, side: i === 0 ? 3 : 1, show: i < 2, grid: { show: i === 0 }, label: unit || "–",
     size: 70, values: (u, vals) => vals.map((v) => num(v, 4)),
   }));
   const scales = { x: { time: false } };
