@@ -31,7 +31,6 @@ export class Replay {
     this.playing = false;
     this.follow = true;
     this.listeners = [];
-    this.container = container;
     this.buildDom(container);
     this.buildScene();
     this.setTime(this.t);

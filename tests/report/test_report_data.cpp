@@ -15,7 +15,7 @@
 namespace prps::report {
 namespace {
 
-TEST(Decimate, StridedRowsKeepFirstAndLast) {
+TEST(ReportDecimate, StridedRowsKeepFirstAndLast) {
   const auto rows = strided_rows(10001, 1500);
   EXPECT_LE(rows.size(), 1501u);
   EXPECT_EQ(rows.front(), 0u);
@@ -23,7 +23,7 @@ TEST(Decimate, StridedRowsKeepFirstAndLast) {
   EXPECT_EQ(strided_rows(7, 1500).size(), 7u);
 }
 
-TEST(Decimate, MinMaxRowsKeepEveryPeakAndGapEdge) {
+TEST(ReportDecimate, MinMaxRowsKeepEveryPeakAndGapEdge) {
   std::vector<double> y(20000);
   for (std::size_t i = 0; i < y.size(); ++i) y[i] = std::sin(0.01 * static_cast<double>(i));
   y[12345] = 50.0;  // a one-row spike
@@ -47,7 +47,7 @@ TEST(Decimate, MinMaxRowsKeepEveryPeakAndGapEdge) {
   }
 }
 
-TEST(CsvTable, QuotedFieldsAndEmptyCells) {
+TEST(ReportCsvTable, QuotedFieldsAndEmptyCells) {
   const CsvTable t = parse_csv("a,b,c\n1,\"x, \"\"y\"\"\",\n", "t.csv");
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_EQ(t.rows[0][1], "x, \"y\"");
