@@ -38,6 +38,21 @@ function keyNumbers(data) {
     rows.filter(([, v]) => v !== null).map(([k, v]) => el("tr", {}, el("th", {}, k), el("td", {}, v))));
 }
 
+// Every number of summary.metrics, so metrics the table above does not know (e.g. one per
+// canopy of a cluster) are still on the page.
+function allMetrics(metrics) {
+  const rows = [];
+  const walk = (obj, prefix) => {
+    for (const [k, v] of Object.entries(obj || {})) {
+      if (typeof v === "number") rows.push([prefix + k, v]);
+      else if (v && typeof v === "object" && !Array.isArray(v)) walk(v, `${prefix}${k}.`);
+    }
+  };
+  walk(metrics, "");
+  return el("details", { class: "all-metrics" }, el("summary", {}, `All metrics (${rows.length})`),
+    el("table", { class: "key-numbers" }, rows.map(([k, v]) => el("tr", {}, el("th", {}, k), el("td", {}, num(v, 6))))));
+}
+
 function timeline(data, onSeek) {
   const events = data.summary.events || [];
   const t = data.plots.t;
@@ -63,5 +78,5 @@ export function runHeader(data, onSeek, heading = "h1") {
   return el("header", { class: "run-header" },
     el(heading, {}, s.scenario.name, " ", el("span", { class: `status ${ok ? "ok" : "bad"}` }, s.status)),
     el("p", { class: "message" }, s.message || "", s.scenario.file ? ` (${s.scenario.file})` : ""),
-    el("div", { class: "header-grid" }, keyNumbers(data), timeline(data, onSeek)));
+    el("div", { class: "header-grid" }, el("div", {}, keyNumbers(data), allMetrics(s.metrics)), timeline(data, onSeek)));
 }
