@@ -85,7 +85,7 @@ nlohmann::json u_json(const system::UVec& u) {
 nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& result,
                            bool include_wall_time) {
   nlohmann::json s;
-  s["format_version"] = 1;  // prps report checks it (report/run_data.hpp kSummaryFormatVersion)
+  s["format_version"] = 1;  // checked by prps report (prps/report/run_data.hpp)
   s["scenario"] = {{"name", scenario.name}, {"file", scenario.source}};
   s["status"] = sim::to_string(result.status);
   s["message"] = result.message;
