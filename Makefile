@@ -31,9 +31,10 @@ deps:
 	@# Node.js and npm for the report page (report/): Debian's unless some Node.js is there already.
 	@command -v npm > /dev/null || { export DEBIAN_FRONTEND=noninteractive; \
 	  apt-get update -q && apt-get install -y -q --no-install-recommends nodejs npm; }
-	@# three.js, uPlot, esbuild, playwright-core at the versions of report/package-lock.json.
+	@# three.js, uPlot, esbuild, playwright-core at the versions of report/package-lock.json (no install
+	@# scripts: esbuild runs through its JavaScript launcher, the same on every npm).
 	@[ report/node_modules/.package-lock.json -nt report/package-lock.json ] || \
-	  (cd report && npm ci --no-audit --no-fund)
+	  (cd report && npm ci --no-audit --no-fund --ignore-scripts)
 
 # With MPI when it is installed (issue 5: `prps mc` under mpirun, tested by mc_mpi_equivalence).
 configure: deps
