@@ -80,6 +80,21 @@ std::string campaign_path(const nlohmann::json& stats, const McReportOptions& o,
   return file;
 }
 
+// The history in history.csv's columns and units, without the text round trip: the CSV's 17
+// significant digits read back to these same doubles.
+NumericTable history_table(const sim::TimeHistory& history) {
+  NumericTable t;
+  const auto& cols = history.columns();
+  for (std::size_t j = 0; j < cols.size(); ++j) {
+    t.header.push_back(io::output_column_name(cols[j]));
+    const double scale = io::output_column_scale(cols[j]);
+    std::vector<double> v(history.rows());
+    for (std::size_t i = 0; i < history.rows(); ++i) v[i] = history.at(i, j) * scale;
+    t.columns.push_back(std::move(v));
+  }
+  return t;
+}
+
 // Replays run `index` as `prps mc --only` does and checks it reproduces the table's row.
 nlohmann::json replay(const mc::Campaign& c, long index, const std::vector<std::string>& row,
                       const CsvTable& table, const std::string& runs_file,
@@ -94,9 +109,8 @@ nlohmann::json replay(const mc::Campaign& c, long index, const std::vector<std::
         "changed since?)",
         runs_file, index, c.file));
   }
-  const std::string name = fmt::format("run {}", index);
-  const NumericTable h = to_numeric(parse_csv(io::history_csv(result.history), name), name);
-  return run_page_data(io::run_summary(sc, result, false), h, limits, name);
+  return run_page_data(io::run_summary(sc, result, false), history_table(result.history), limits,
+                       fmt::format("run {}", index));
 }
 
 // The contours at Mahalanobis distance 1, 2, 3 of the landing covariance: mean + k V sqrt(L) c
