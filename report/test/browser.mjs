@@ -23,6 +23,10 @@ export async function openReport(file, { width = 1280, height = 900 } = {}) {
   page.on("pageerror", (e) => errors.push(`page error: ${e.message}`));
   page.on("requestfailed", (r) => errors.push(`request failed: ${r.url()}`));
   const url = pathToFileURL(resolve(file)).href;
+  // Self-contained: the page itself is the only thing loaded (data: URLs are inline).
+  page.on("request", (r) => {
+    if (r.url() !== url && !/^(data|blob):/.test(r.url())) errors.push(`loaded ${r.url()}`);
+  });
   const t0 = Date.now();
   await page.goto(url, { waitUntil: "load" });
   await page.waitForFunction(() => window.prpsReport && window.prpsReport.ready, null, { timeout: 20000 });

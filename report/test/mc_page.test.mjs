@@ -53,7 +53,7 @@ try {
   }
   check(worstDiff <= 1e-6, `run ${k} in the page equals prps mc --only ${k} to 1e-6 m (${worstDiff.toExponential(2)} m)`);
   if (shot) writeFileSync(shot, await page.screenshot({ fullPage: true }));
-  check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+  check(errors.length === 0, `no console errors, nothing loaded but the page${errors.length ? `: ${errors.join(" | ")}` : ""}`);
 } finally {
   await report.close();
   done();

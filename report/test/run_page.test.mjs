@@ -57,7 +57,7 @@ try {
   await page.waitForTimeout(400);
   const t1 = await page.evaluate(() => Number(document.querySelector(".time-slider").value));
   check(t1 > 0, `play advances the replay (t = ${t1.toFixed(3)} s after 0.4 s)`);
-  check(errors.length === 0, `no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+  check(errors.length === 0, `no console errors, nothing loaded but the page${errors.length ? `: ${errors.join(" | ")}` : ""}`);
 } finally {
   await report.close();
   done();
