@@ -83,6 +83,7 @@ nlohmann::json named_values(const std::vector<sim::Column>& columns, std::size_t
 nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& result,
                            bool include_wall_time) {
   nlohmann::json s;
+  s["format_version"] = 1;  // checked by prps report (prps/report/run_data.hpp)
   s["scenario"] = {{"name", scenario.name}, {"file", scenario.source}};
   s["status"] = sim::to_string(result.status);
   s["message"] = result.message;
