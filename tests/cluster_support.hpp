@@ -142,7 +142,7 @@ zero_alpha_fade_deg = 2.0
 )";
     }
   }
-  if (!o.contact) s += "\n[contact]\nenabled = false\n";
+  if (!o.contact && o.canopies > 1) s += "\n[contact]\nenabled = false\n";
   return s + o.extra;
 }
 

@@ -57,8 +57,9 @@ def test_run_matches_cli(name, tmp_path):
     assert result.events == cli_summary["events"]
     assert result.status == cli_summary["status"]
     assert result.message == cli_summary["message"]
-    assert list(result.q_final) == [cli_summary["final"]["q"][n] for n in prps.Q_NAMES]
-    assert list(result.u_final) == [cli_summary["final"]["u"][n] for n in prps.U_NAMES]
+    sc = prps.Scenario.load(f"scenarios/{name}")
+    assert list(result.q_final) == [cli_summary["final"]["q"][n] for n in sc.q_names]
+    assert list(result.u_final) == [cli_summary["final"]["u"][n] for n in sc.u_names]
 
 
 @pytest.mark.parametrize("name", SCENARIOS)

@@ -13,6 +13,22 @@ Q = np.array([0.3, 0.05, 0.1, 0.04, -0.03, 0.06, 0.02, 0.5, 1500.0, 3.0, -2.0, 2
 U = np.array([0.02, -0.01, 0.015, 0.03, -0.02, 0.05, -0.03, 0.1, -55.0, 2.0, 1.0, 0.4])
 
 
+def state_for(sc):
+    """The state Q, U for the one-canopy names; for a cluster, each leg gets the paper's leg values
+    (every coordinate and speed non-zero, the riser stretched)."""
+    if list(sc.q_names) == list(prps.Q_NAMES):
+        return Q, U
+    paper_q = dict(zip(prps.Q_NAMES, Q))
+    paper_u = dict(zip(prps.U_NAMES, U))
+    def value(name, paper):
+        for base in paper:
+            if name == base or name.startswith(base + "_"):
+                return paper[base]
+        raise KeyError(name)
+    return (np.array([value(n, paper_q) for n in sc.q_names]),
+            np.array([value(n, paper_u) for n in sc.u_names]))
+
+
 def assert_same(python, cli, where="eom"):
     if isinstance(cli, dict):
         assert isinstance(python, dict) and python.keys() == cli.keys(), where
@@ -34,22 +50,25 @@ def test_eom_matches_cli(name, tmp_path):
     path = f"scenarios/{name}"
     if run_cli("check", path).returncode != 0:
         pytest.skip(f"{name} does not validate (covered by test_cli_equivalence)")
+    sc = prps.Scenario.load(path)
+    q, u = state_for(sc)
     state = tmp_path / "state.json"
-    state.write_text(json.dumps({"q": dict(zip(prps.Q_NAMES, Q.tolist())),
-                                 "u": dict(zip(prps.U_NAMES, U.tolist()))}))
+    state.write_text(json.dumps({"q": dict(zip(sc.q_names, q.tolist())),
+                                 "u": dict(zip(sc.u_names, u.tolist()))}))
     proc = run_cli("eom", path, "--state", state, "--time", 0.7)
     assert proc.returncode == 0, proc.stderr
     cli = json.loads(proc.stdout)
 
-    python = prps.eom(prps.Scenario.load(path), Q, U, t=0.7)
+    python = prps.eom(sc, q, u, t=0.7)
+    n = len(sc.u_names)
     for key in ("q", "u", "qdot", "udot"):
-        names = prps.Q_NAMES if key in ("q", "qdot") else prps.U_NAMES
-        assert python[key].shape == (12,)
+        names = sc.q_names if key in ("q", "qdot") else sc.u_names
+        assert python[key].shape == (n,)
         assert list(python[key]) == [cli[key][n] for n in names], key
-    assert python["mass_matrix"].shape == (12, 12)
+    assert python["mass_matrix"].shape == (n, n)
     rest = {k: v for k, v in cli.items() if k not in ("q", "u", "qdot", "udot")}
     assert_same({k: python[k] for k in rest}, rest)
-    assert python["loads"]["parachute"]["gravity"]["force_N"].shape == (3,)
+    assert python["loads"]["payload"]["gravity"]["force_N"].shape == (3,)
     assert python["params"]["I1"].shape == (3, 3)
 
 

@@ -15,7 +15,11 @@ export function canopyNames(summary) {
   return Array.isArray(summary.canopies) ? summary.canopies.map((c) => c.name) : [""];
 }
 
-const suffix = (name) => (name ? `_${name}` : "");
+// A canopy's column suffix: the summary's `suffix` ("" for the one-canopy form), else "_<name>".
+function canopySuffixes(summary) {
+  if (!Array.isArray(summary.canopies)) return [""];
+  return summary.canopies.map((c) => (typeof c.suffix === "string" ? c.suffix : `_${c.name}`));
+}
 
 function vectorColumns(replay, point) {
   const cols = AXES.map((a) => replay[`${point}_N_${a}_m`]);
@@ -30,8 +34,9 @@ export function discoverBodies(data) {
     cg: vectorColumns(r, "r_NO1"),
     angles: ["theta_pay_deg", "psi_pay_deg", "phi_pay_deg"].map((c) => r[c] || null),
   };
-  const canopies = canopyNames(s).map((name) => {
-    const x = suffix(name);
+  const suffixes = canopySuffixes(s);
+  const canopies = canopyNames(s).map((name, i) => {
+    const x = suffixes[i];
     return {
       name: name || "canopy",
       j1: vectorColumns(r, `r_NJ1${x}`),

@@ -45,7 +45,7 @@ const summary = {
   format_version: 1,
   scenario: { name: "cluster_fake", file: "report/test/make_cluster_run.mjs" },
   status: "completed", message: "hand-made three-canopy run for the report tests",
-  canopies: names.map((name) => ({ name })),
+  canopies: names.map((name) => ({ name, suffix: `_${name}` })),
   events, event_times: { line_stretch_s: 0.5, full_open_s: 3, separation_s: 6 },
   metrics: { peak_riser_tension_N: 2e5, t_peak_riser_tension_s: 3, touchdown: null },
 };

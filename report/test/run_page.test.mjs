@@ -9,7 +9,10 @@ const [file, runDir, shot] = process.argv.slice(2);
 const { check, done } = checker(`run page ${runDir}`);
 const history = parseHistory(readFileSync(join(runDir, "history.csv"), "utf8"));
 const summary = JSON.parse(readFileSync(join(runDir, "summary.json"), "utf8"));
-const canopies = Array.isArray(summary.canopies) ? summary.canopies.map((c) => c.name) : [""];
+// Each canopy's column suffix (docs/report.md): the summary's `suffix`, else "_<name>".
+const suffixes = Array.isArray(summary.canopies)
+  ? summary.canopies.map((c) => (typeof c.suffix === "string" ? c.suffix : `_${c.name}`))
+  : [""];
 const report = await openReport(file);
 const { page, errors } = report;
 try {
@@ -44,8 +47,7 @@ try {
     check(k >= 0, `frame time ${t} s is a row of history.csv`);
     const got = await page.evaluate((tt) => window.prpsReport.bodyPositions(tt), t);
     let worst = far(got.payload, N("r_NO1", k));
-    canopies.forEach((name, i) => {
-      const x = name ? `_${name}` : "";
+    suffixes.forEach((x, i) => {
       const c = got.canopies[i];
       worst = Math.max(worst, far(c.j1, N(`r_NJ1${x}`, k)), far(c.j2, N(`r_NJ2${x}`, k)), far(c.cg, N(`r_NO3${x}`, k)));
     });

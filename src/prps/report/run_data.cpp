@@ -57,12 +57,17 @@ const nlohmann::json& require(const nlohmann::json& j, const char* key,
   return *it;
 }
 
-// The canopy suffixes of the data contract: none for a single canopy, "_<name>" in a cluster.
+// The canopy suffixes of the data contract: each canopy's `suffix` in the summary ("" for the
+// one-canopy form, "_<name>" in a cluster); a summary without `canopies` has one canopy, no
+// suffix; a canopy without `suffix` has "_<name>".
 std::vector<std::string> canopy_suffixes(const nlohmann::json& summary) {
   std::vector<std::string> s;
   if (!summary.contains("canopies")) return {""};
-  for (const auto& c : summary["canopies"])
-    s.push_back(fmt::format("_{}", c["name"].get<std::string>()));
+  for (const auto& c : summary["canopies"]) {
+    s.push_back(c.contains("suffix") && c["suffix"].is_string()
+                    ? c["suffix"].get<std::string>()
+                    : fmt::format("_{}", c["name"].get<std::string>()));
+  }
   return s;
 }
 
