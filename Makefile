@@ -52,11 +52,16 @@ build: configure
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.
 STUDIES := e2e_fixed_geometry srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
   srb_riser_mass srb_no_apparent_mass
+CLUSTERS := srb_three_mains srb_two_mains
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
 	$(BUILD_DIR)/prps run scenarios/srb_validation.toml -o $(RESULTS)/srb_validation
 	$(BUILD_DIR)/prps report $(RESULTS)
 	$(BUILD_DIR)/prps report $(RESULTS)/srb_validation
+	@# Clusters (issue 12): each reference case's history, summary, figures and report.
+	for s in $(CLUSTERS); do $(BUILD_DIR)/prps run scenarios/$$s.toml -o $(RESULTS)/clusters/$$s && \
+	  $(PYTHON) tools/plot_cluster.py $(RESULTS)/clusters/$$s && \
+	  $(BUILD_DIR)/prps report $(RESULTS)/clusters/$$s || exit 1; done
 	for s in $(STUDIES); do $(BUILD_DIR)/prps run scenarios/studies/$$s.toml -o $(RESULTS)/studies/$$s || exit 1; done
 	$(PYTHON) tools/plot.py $(RESULTS) --e2e $(RESULTS) --srb $(RESULTS)/srb_validation \
 	  --fixed-geometry $(RESULTS)/studies/e2e_fixed_geometry \

@@ -28,6 +28,27 @@ void BM_EomEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_EomEvaluation);
 
+// One evaluation of the three-canopy cluster in the payload form (24 DoF; issue 12 target:
+// <= 3x BM_EomEvaluation), at the SRB three-mains case's state during the reefed stage.
+void BM_EomEvaluationCluster3(benchmark::State& state) {
+  using L = system::ClusterLayout<3, system::AttachmentForm::kPayload>;
+  const io::Scenario sc =
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_three_mains.toml");
+  const system::PrpsModel model(sc.params);
+  system::WorkspaceOf<L> ws;
+  Vec<L::kNy> y, dydt;
+  y << sc.q0, sc.u0;
+  // Risers stretched and canopies reefed (t = 3 s): every model is active.
+  for (int i = 0; i < 3; ++i) y[L::riser_extension(i)] = 20.3;
+  for (int i = 0; i < 3; ++i) y[L::kNq + L::riser_extension(i)] = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(y.data());
+    system::derivatives<L>(model, 3.0, y, dydt, ws);
+    benchmark::DoNotOptimize(dydt.data());
+  }
+}
+BENCHMARK(BM_EomEvaluationCluster3);
+
 void BM_Rk4Step(benchmark::State& state) {
   const io::Scenario sc = vacuum_check();
   const system::PrpsModel model(sc.params);

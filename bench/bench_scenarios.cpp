@@ -27,7 +27,13 @@ void BM_EndToEndRun(benchmark::State& state) {
   run_scenario(state, "end_to_end");
 }
 
+// The SRB on its three mains (issue 12 target: <= 6x the SRB validation run).
+void BM_SrbThreeMainsRun(benchmark::State& state) {
+  run_scenario(state, "srb_three_mains");
+}
+
 BENCHMARK(BM_SrbValidationRun)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EndToEndRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SrbThreeMainsRun)->Unit(benchmark::kMillisecond);
 
 }  // namespace
