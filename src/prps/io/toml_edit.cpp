@@ -8,7 +8,30 @@ namespace prps::io {
 
 namespace {
 
+// The element of an array of tables ([[canopy]] sections) whose `name` is `name`, or nullptr
+// (const or not, as the array).
+template <class Array>
+auto* named_element(Array& arr, const std::string& name) {
+  for (auto& e : arr) {
+    auto* t = e.as_table();
+    if (t && t->get("name") && t->get("name")->template value<std::string>() == name) return t;
+  }
+  return static_cast<decltype(arr.front().as_table())>(nullptr);
+}
+
+// "main1, main2": the names of an array of tables, for messages.
+std::string element_names(const toml::array& arr) {
+  std::string out;
+  for (const toml::node& e : arr) {
+    const toml::table* t = e.as_table();
+    const auto name = t && t->get("name") ? t->get("name")->value<std::string>() : std::nullopt;
+    out += fmt::format("{}{}", out.empty() ? "" : ", ", name.value_or("?"));
+  }
+  return out;
+}
+
 // The table that holds the last part of `parts`, creating missing tables on the way when asked.
+// An array of tables is entered by the name of one of its elements: "canopy.main2.riser.K".
 toml::table* parent_table(toml::table& doc, const std::vector<std::string>& parts,
                           const std::string& file, bool create) {
   toml::table* t = &doc;
@@ -16,6 +39,23 @@ toml::table* parent_table(toml::table& doc, const std::vector<std::string>& part
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     walked += (i ? "." : "") + parts[i];
     toml::node* next = t->get(parts[i]);
+    if (next && next->is_array_of_tables()) {
+      if (i + 2 >= parts.size()) {
+        throw ScenarioError(fmt::format(
+            "{}: key path '{}': [[{}]] sections are addressed by name: '{}.<name>.<key>'", file,
+            walked, parts[i], walked));
+      }
+      toml::table* element = named_element(*next->as_array(), parts[i + 1]);
+      if (!element) {
+        throw ScenarioError(
+            fmt::format("{}: key path '{}.{}': no [[{}]] named '{}' (there are: {})", file, walked,
+                        parts[i + 1], parts[i], parts[i + 1], element_names(*next->as_array())));
+      }
+      ++i;
+      walked += "." + parts[i];
+      t = element;
+      continue;
+    }
     if (!next) {
       if (!create) return nullptr;
       next = &t->insert_or_assign(parts[i], toml::table{}).first->second;
@@ -52,7 +92,12 @@ const toml::node* find_key_path(const toml::table& doc, const std::string& path)
     const std::size_t dot = path.find('.', begin);
     const std::string part =
         path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
-    node = node->is_table() ? node->as_table()->get(part) : nullptr;
+    if (node->is_array_of_tables()) {
+      // An element of [[name]] sections, by its name.
+      node = named_element(*node->as_array(), part);
+    } else {
+      node = node->is_table() ? node->as_table()->get(part) : nullptr;
+    }
     if (dot == std::string::npos) return node;
     begin = dot + 1;
   }
@@ -77,6 +122,14 @@ void collect_key_paths(const toml::table& t, const std::string& prefix,
         prefix.empty() ? std::string(k.str()) : fmt::format("{}.{}", prefix, k.str());
     if (node.is_table()) {
       collect_key_paths(*node.as_table(), path, out);
+    } else if (node.is_array_of_tables()) {
+      // [[canopy]] sections by name: "canopy.main2.riser.mass_kg".
+      for (const toml::node& e : *node.as_array()) {
+        const toml::table& element = *e.as_table();
+        const auto name =
+            element.get("name") ? element.get("name")->value<std::string>() : std::nullopt;
+        if (name) collect_key_paths(element, fmt::format("{}.{}", path, *name), out);
+      }
     } else {
       out.push_back(path);
     }
