@@ -76,6 +76,19 @@ file(GLOB_RECURSE PRPS_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/io/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/mc/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/report/*.cpp)
+# The equations of motion, one generated file per layout (system/cluster_layout.hpp: 1 to 4
+# canopies in the payload and confluence forms; kMaxCanopies there must match).
+foreach(PRPS_LAYOUT_FORM payload confluence)
+  string(SUBSTRING ${PRPS_LAYOUT_FORM} 0 1 first)
+  string(TOUPPER ${first} first)
+  string(SUBSTRING ${PRPS_LAYOUT_FORM} 1 -1 rest)
+  set(PRPS_LAYOUT_FORM_ENUM "${first}${rest}")
+  foreach(PRPS_LAYOUT_CANOPIES RANGE 1 4)
+    set(instance ${CMAKE_CURRENT_BINARY_DIR}/generated/equations_${PRPS_LAYOUT_FORM}_${PRPS_LAYOUT_CANOPIES}.cpp)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/prps/system/equations_instance.cpp.in ${instance} @ONLY)
+    list(APPEND PRPS_LIB_SOURCES ${instance})
+  endforeach()
+endforeach()
 add_library(prps_lib STATIC ${PRPS_LIB_SOURCES})
 target_include_directories(prps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(prps_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json

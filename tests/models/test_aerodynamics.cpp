@@ -163,17 +163,6 @@ TEST(Aerodynamics, ForceFactorAndDynamicPressureRatioScaleLoads) {
   EXPECT_EQ(aero_loads(p, {v, 1.0, 0.0, 1.0}).force_B_N.norm(), 0.0);
 }
 
-TEST(Aerodynamics, MomentAboutCg) {
-  // Drag along +x applied 10 m ahead of the CG on x gives no moment; a side force does.
-  const Vec3 m_ref(0.0, 5.0, 0.0);
-  const Vec3 r_ref(12.0, 0.0, 0.0), r_cg(2.0, 0.0, 0.0);
-  const Vec3 m_axial = prps::models::moment_about_cg(m_ref, Vec3(100.0, 0.0, 0.0), r_ref, r_cg);
-  EXPECT_LT((m_axial - m_ref).norm(), 1e-14);
-  const Vec3 m_side = prps::models::moment_about_cg(m_ref, Vec3(0.0, -3.0, 0.0), r_ref, r_cg);
-  // (10, 0, 0) × (0, −3, 0) = (0, 0, −30).
-  EXPECT_LT((m_side - Vec3(0.0, 5.0, -30.0)).norm(), 1e-14);
-}
-
 TEST(Aerodynamics, ValidatesParameters) {
   EXPECT_NO_THROW(prps::models::validate(prps::models::srb_aero_params()));
   AeroParams p = prps::models::srb_aero_params();

@@ -90,8 +90,11 @@ TEST(NewtonEuler, MatchesKaneWithVariableMassTerms) {
     chute.mass_rate_kg_per_s = 800.0;
     chute.mass_rate_reference_velocity_N = Vec3(1.0, 4.0, -2.0);
     ne.prep.inertia[kPayload].inertia_rate_B = Vec3(10.0, -20.0, 30.0).asDiagonal();
-    const UVec udot_kane = multibody::solve_kane<system::PaperLayout::kTopology>(
-        ne.prep.kin, ne.prep.inertia, ne.prep.loads, kane);
+    multibody::assemble_mass_matrix<system::PaperLayout::kTopology>(ne.prep.kin, ne.prep.inertia,
+                                                                    kane.mass_matrix);
+    multibody::assemble_rhs<system::PaperLayout::kTopology>(ne.prep.kin, ne.prep.inertia,
+                                                            ne.prep.loads, kane.rhs);
+    const UVec udot_kane = multibody::solve_udot<system::PaperLayout::kTopology>(kane);
     solve_prepared(model, q, u, ne);
     EXPECT_LT(relative_difference(ne.udot, udot_kane), 1e-10);
     // The terms matter: without them the answer moves far beyond the tolerance.

@@ -305,7 +305,7 @@ void check_rigid_start(TableReader& t, const models::RiserParams& riser, double 
 
 // The payload's initial attitude must not start at its Euler singularity.
 void check_payload_attitude(TableReader& t, double psi_pay_rad) {
-  if (std::abs(std::cos(psi_pay_rad)) < 1e-3) {
+  if (std::abs(std::cos(psi_pay_rad)) < system::PrpsModel::kSingularityCos) {
     t.fail("psi_pay_deg", "the payload yaw must not start at +-90 deg (Euler singularity)");
   }
 }

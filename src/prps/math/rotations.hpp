@@ -3,7 +3,8 @@
 //
 // Convention (MODEL.md section 1): C_A_B maps components in frame B to components in frame A.
 // A body-fixed rotation of frame B relative to frame A about one axis by angle a gives
-// C_A_B = R_axis(a) with the matrices below; successive body-fixed rotations multiply on the right.
+// C_A_B = R_axis(a) (rot_x below; the chain builds the Y and Z ones in
+// multibody/euler_sequence.hpp); successive body-fixed rotations multiply on the right.
 #include <cmath>
 
 #include "prps/math/types.hpp"
@@ -15,22 +16,6 @@ inline Mat3 rot_x(double a) {
   const double c = std::cos(a), s = std::sin(a);
   Mat3 m;
   m << 1, 0, 0, 0, c, -s, 0, s, c;
-  return m;
-}
-
-/// C_A_B for B rotated from A about the common Y axis by `a` [rad].
-inline Mat3 rot_y(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 m;
-  m << c, 0, s, 0, 1, 0, -s, 0, c;
-  return m;
-}
-
-/// C_A_B for B rotated from A about the common Z axis by `a` [rad].
-inline Mat3 rot_z(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Mat3 m;
-  m << c, -s, 0, s, c, 0, 0, 0, 1;
   return m;
 }
 

@@ -108,10 +108,4 @@ AeroLoads aero_loads(const AeroParams& params, const AeroInput& input) {
   return out;
 }
 
-Vec3 moment_about_cg(const Vec3& moment_ref_B_Nm, const Vec3& force_B_N, const Vec3& r_ref_B_m,
-                     const Vec3& r_cg_B_m) {
-  // MODEL.md section 4: the printed r_O/CP × F of Eq. 30 has the wrong sign.
-  return moment_ref_B_Nm + (r_ref_B_m - r_cg_B_m).cross(force_B_N);
-}
-
 }  // namespace prps::models

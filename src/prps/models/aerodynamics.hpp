@@ -90,9 +90,4 @@ struct AeroLoads {
 /// Eq. 30 with the MODEL.md resolution. No validation (call validate() once).
 AeroLoads aero_loads(const AeroParams& params, const AeroInput& input);
 
-/// Moment about the CG of loads given at the reference point: M = M_ref + (r_ref − r_CG) × F.
-/// Positions in body axes from any common origin [m].
-Vec3 moment_about_cg(const Vec3& moment_ref_B_Nm, const Vec3& force_B_N, const Vec3& r_ref_B_m,
-                     const Vec3& r_cg_B_m);
-
 }  // namespace prps::models

@@ -23,9 +23,8 @@
 // A topology is a compile-time constant (`constexpr auto kTopo = make_chain<NU, NB>(bodies)`)
 // and the evaluation is instantiated for it (evaluate_chain<kTopo>): every column index and joint
 // axis becomes a constant and every loop unrolls. A new topology (a parachute cluster) is a new
-// constant, not new code. Measured on the PRPS: 25 300 instructions per equations-of-motion
-// evaluation with runtime loops over dense 3 x 12 matrices, ~13 000 with runtime loops over the
-// compact columns, ~8 000 with the compile-time plan (docs/performance.md).
+// constant, not new code (system/cluster_layout.hpp makes one per (N, form)). What each step of
+// this design saved is measured in docs/performance.md.
 //
 // Frames and names follow the monogram convention: C_N_B maps body components to N; Omega_B and
 // w_NB_B are in the body frame; positions, V, v and a_r of points are in N.

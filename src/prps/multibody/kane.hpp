@@ -5,9 +5,10 @@
 //       Omega^T ({M} - [I]{alpha_r} - [Idot]{omega} - {omega} x [I]{omega})
 //     + V^T     ({F} - [mdot]{v} - [m]{a_r})
 //
-// One function per quantity, called in order by `solve_kane`: the chain kinematics (Omega, V,
-// remainder accelerations; chain.hpp), the generalized mass matrix, the right-hand side, and the
-// LU solve. Bodies are independent terms of the sums, so a new topology changes nothing here.
+// One function per quantity, called in order by system::evaluate: the chain kinematics (Omega,
+// V, remainder accelerations; chain.hpp), the generalized mass matrix, the right-hand side, and
+// the solve (Cholesky of the symmetric positive definite mass matrix, LU as the fallback). Bodies
+// are independent terms of the sums, so a new topology changes nothing here.
 #include <array>
 #include <cassert>
 #include <type_traits>
@@ -353,17 +354,6 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
   });
   x.template segment<3>(t) = inv_m * r_left;
   return x;
-}
-
-/// The Kane pipeline of Eq. 3 given the kinematics, mass properties and loads of every body.
-template <const auto& Topo>
-Vec<kNuOf<Topo>> solve_kane(const KinematicsOf<Topo>& kin,
-                            const std::array<BodyInertia, kNbOf<Topo>>& inertia,
-                            const std::array<BodyLoad, kNbOf<Topo>>& loads,
-                            KaneSystem<kNuOf<Topo>>& sys) {
-  assemble_mass_matrix<Topo>(kin, inertia, sys.mass_matrix);
-  assemble_rhs<Topo>(kin, inertia, loads, sys.rhs);
-  return solve_udot<Topo>(sys);
 }
 
 }  // namespace prps::multibody

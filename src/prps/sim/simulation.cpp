@@ -16,7 +16,8 @@ namespace {
 // Terminal events at the singularity bands of the Euler angles (see simulate): the payload's
 // Y-Z-X attitude at psi_pay = +-90 deg (Eq. 4) and each canopy's Y-X-Z joint at phi_par = +-90
 // deg (Eq. 6, where Gamma_3 of Eq. 10 loses rank and the mass matrix becomes singular).
-constexpr double kSingularityCos = 1e-3;  // |cos| below this: within 0.057 deg of 90 deg
+// |cos| below this: within 0.057 deg of 90 deg.
+constexpr double kSingularityCos = system::PrpsModel::kSingularityCos;
 
 // The inflation stage of each canopy at time t, for failure messages ("fully open" without a
 // schedule).

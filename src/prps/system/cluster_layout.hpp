@@ -24,7 +24,8 @@ namespace prps::system {
 /// How the legs hang from the payload (CLUSTERS.md section 1).
 enum class AttachmentForm { kPayload, kConfluence };
 
-/// Largest number of canopies a system may have: every (N, form) up to it is compiled in.
+/// Largest number of canopies a system may have: every (N, form) up to it is compiled in (one
+/// generated file each, CMakeLists.txt: keep the two in step).
 inline constexpr int kMaxCanopies = 4;
 
 template <int N, AttachmentForm Form>

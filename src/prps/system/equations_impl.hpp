@@ -11,7 +11,6 @@
 
 #include <fmt/format.h>
 
-#include "prps/math/rotations.hpp"
 #include "prps/math/static_for.hpp"
 #include "prps/system/prps_model.hpp"
 

@@ -143,8 +143,13 @@ class PrpsModel {
   /// Gravity on body k's own mass (Eq. 26; the apparent mass is not weighed, MODEL.md 3), N.
   const Vec3& weight_N(int k) const { return weight_N_[k]; }
 
-  /// Payload attitude singularity threshold: |cos psi_pay| below this stops the run.
-  static constexpr double kEulerSingularityCos = 1e-6;
+  /// The singularity band of the Euler angles (payload psi_pay, each canopy joint's phi_par):
+  /// |cos| below this stops a run at a located event (sim/), and an initial state there is
+  /// refused (io/).
+  static constexpr double kSingularityCos = 1e-3;
+  /// The evaluation itself refuses only far inside the band, so the located event always comes
+  /// first and an integrator stage that steps a little past it still has equations of motion.
+  static constexpr double kEulerSingularityCos = kSingularityCos * 1e-3;
 
  private:
   PrpsParams params_;
