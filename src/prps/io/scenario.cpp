@@ -542,7 +542,12 @@ void read_contact(TableReader& root, Scenario& sc) {
     system::WorkspaceOf<L> ws;
     const Vec<L::kNq> q = sc.q0;
     const Vec<L::kNu> u = sc.u0;
-    system::prepare<L>(model, 0.0, q, u, ws);
+    try {
+      system::prepare<L>(model, 0.0, q, u, ws);
+    } catch (const std::exception& e) {
+      // A model outside its domain at the initial state (the run would stop there at once).
+      root.fail("initial", fmt::format("the initial state cannot be evaluated: {}", e.what()));
+    }
     if (ws.inputs.contact_pairs > 0) {
       root.fail("contact",
                 fmt::format("{} pair(s) of canopies overlap at t = 0 (smallest gap {:.3f} "
