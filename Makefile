@@ -52,7 +52,7 @@ build: configure
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.
 STUDIES := e2e_fixed_geometry srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
   srb_riser_mass srb_no_apparent_mass
-CLUSTERS := srb_three_mains srb_two_mains
+CLUSTERS := srb_three_mains srb_two_mains orion_like_mains orion_like_one_main_out
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
 	$(BUILD_DIR)/prps run scenarios/srb_validation.toml -o $(RESULTS)/srb_validation

@@ -47,6 +47,24 @@ TEST_P(ScenarioErrors, MessageNamesFileLineKeyAndExpectation) {
   }
 }
 
+// A three-stage list inserted before [initial] (line 33 on): stage k's inline table is on line
+// 36 + k, `extra` on line 40. Stage `k` is replaced by `bad` when k >= 0.
+std::string stages(int k, const std::string& bad, const std::string& extra = "") {
+  std::string s[3] = {"{ratio = 0.06, fill_time_s = 1.0}",
+                      "{ratio = 0.2, start_s = 10.0, fill_time_s = 1.5}",
+                      "{ratio = 1.0, start_s = 16.0, fill_time_s = 2.0}"};
+  if (k >= 0) s[k] = bad;
+  return "[parachute.inflation]\nline_stretch_time_s = 1.0\nstages = [\n  " + s[0] + ",\n  " +
+         s[1] + ",\n  " + s[2] + ",\n]\n" + extra + "\n[initial]";
+}
+const std::string kStagesOutOfOrder = stages(2, "{ratio = 1.0, start_s = 8.0, fill_time_s = 2.0}");
+const std::string kRatiosDown = stages(1, "{ratio = 0.05, start_s = 10.0, fill_time_s = 1.5}");
+const std::string kRatioAboveOne = stages(2, "{ratio = 1.5, start_s = 16.0, fill_time_s = 2.0}");
+const std::string kUnknownStageKey = stages(0, "{ratio = 0.06, fill_time = 1.0}");
+const std::string kEq33KeyWithStages = stages(-1, "", "reef_ratio = 0.45");
+const std::string kBadFailure = stages(-1, "", "failure = \"burst\"");
+const std::string kBadSkip = stages(-1, "", "skip = 2");
+
 const BadCase kCases[] = {
     {"negative mass",
      "mass_kg = 69321.0",
@@ -112,6 +130,36 @@ const BadCase kCases[] = {
      {"'run.output_interval_s'", ">= integrator.step_s"}},
     {"unknown table", "[run]", "[runn]\nend_time_s = 1.0\n[run]", {"unknown key 'runn'"}},
     {"syntax error", "mass_kg = 69321.0", "mass_kg = = 3", {"TOML syntax error"}},
+    {"inflation stages out of order",
+     "[initial]",
+     kStagesOutOfOrder.c_str(),
+     {"bad.toml:38:", "'parachute.inflation.stages[2].start_s'",
+      "exceed the previous stage's start_s = 10 s"}},
+    {"inflation ratios not increasing",
+     "[initial]",
+     kRatiosDown.c_str(),
+     {"bad.toml:37:", "'parachute.inflation.stages[1].ratio'", "must exceed the previous"}},
+    {"inflation ratio above one",
+     "[initial]",
+     kRatioAboveOne.c_str(),
+     {"bad.toml:38:", "'parachute.inflation.stages[2].ratio'", "(0, 1]"}},
+    {"inflation unknown stage key",
+     "[initial]",
+     kUnknownStageKey.c_str(),
+     {"bad.toml:36:", "unknown key 'parachute.inflation.stages[0].fill_time'", "did you mean",
+      "allowed keys: ratio, start_s, fill_time_s, exponent, overshoot"}},
+    {"inflation eq33 key with stages",
+     "[initial]",
+     kEq33KeyWithStages.c_str(),
+     {"bad.toml:40:", "'parachute.inflation.reef_ratio'", "not allowed with stages"}},
+    {"inflation bad failure",
+     "[initial]",
+     kBadFailure.c_str(),
+     {"bad.toml:40:", "'parachute.inflation.failure'", "\"no_inflate\""}},
+    {"inflation skip out of range",
+     "[initial]",
+     kBadSkip.c_str(),
+     {"bad.toml:40:", "'parachute.inflation.skip'", "[0, 1]"}},
 };
 
 INSTANTIATE_TEST_SUITE_P(Table, ScenarioErrors, ::testing::ValuesIn(kCases),

@@ -332,5 +332,28 @@ TEST(ClusterReference, SrbThreeMainsLeadCanopyTakesThePeakLoad) {
   EXPECT_LT(h.at(last, h.index("cluster_load_factor")), 1.05);
 }
 
+// Rate of descent at standard sea level (CLUSTERS.md 5) at the end of an Orion-like run, after
+// the three inflation stages of each main (CLUSTERS.md 6b).
+double orion_like_final_rod_sl(const std::string& file, std::size_t mains) {
+  const io::Scenario sc = io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + file);
+  const sim::RunResult r = run(sc);
+  EXPECT_EQ(r.status, sim::RunStatus::kGround) << r.message;
+  EXPECT_EQ(r.metrics.canopies.size(), mains);
+  const auto& h = r.history;
+  return h.at(h.rows() - 1, h.index("rate_of_descent_sl"));
+}
+
+TEST(ClusterReference, OrionLikeMainsLandNearTheSeventeenMphDesignPoint) {
+  // CLUSTERS.md 6b: CdS 880 m^2 per main on 9 525 kg gives 7.6 m/s at sea level on three.
+  EXPECT_NEAR(orion_like_final_rod_sl("orion_like_mains.toml", 3), 7.6, 0.05 * 7.6);
+}
+
+TEST(ClusterReference, OrionLikeOneMainOutMeetsTheTwoMainRequirement) {
+  // CLUSTERS.md 6b: about 9.3 m/s on two mains; the requirement is <= 10.06 m/s [S].
+  const double rod_sl = orion_like_final_rod_sl("orion_like_one_main_out.toml", 2);
+  EXPECT_NEAR(rod_sl, 9.3, 0.05 * 9.3);
+  EXPECT_LE(rod_sl, 10.06);
+}
+
 }  // namespace
 }  // namespace prps::system

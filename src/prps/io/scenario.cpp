@@ -167,25 +167,107 @@ void read_canopy(TableReader t, system::ParachuteParams& p) {
   t.finish();
 }
 
-// Eq. 33 schedule; durations and the reef cut are counted from line stretch (MODEL.md 4).
+// finish() with the table's allowed keys added to an unknown-key message.
+void finish_listing(const TableReader& t, std::string_view allowed) {
+  try {
+    t.finish();
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(fmt::format("{}; allowed keys: {}", e.what(), allowed));
+  }
+}
+
+// Stages of a general schedule (CLUSTERS.md 3): inline tables, times from line stretch.
+std::vector<models::InflationStageParams> read_stages(std::vector<TableReader>& stages) {
+  std::vector<models::InflationStageParams> out;
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    TableReader& st = stages[k];
+    // t_f = n D_o / V_k needs the canopy's speed at the stage start, which a schedule fixed
+    // before the run does not have.
+    if (st.has("fill_distance")) {
+      st.fail("fill_distance",
+              "not supported: give fill_time_s (the fill-distance form "
+              "t_f = n D_o / V needs the speed at the stage start)");
+    }
+    models::InflationStageParams s;
+    s.ratio = st.number("ratio", "", {0.0, 1.0, false, true});
+    // The first stage starts at line stretch; each later one at its reef cut.
+    s.start_s = k == 0 ? st.number_or("start_s", 0.0, "s", Range::closed(0.0, 0.0))
+                       : st.number("start_s", "s", Range::non_negative());
+    s.fill_time_s = st.number("fill_time_s", "s", Range::non_negative());
+    s.exponent = st.number_or("exponent", 1.0, "", Range::closed(1.0, 100.0));
+    s.overshoot = st.number_or("overshoot", 1.0, "", Range::closed(1.0, 10.0));
+    finish_listing(st, "ratio, start_s, fill_time_s, exponent, overshoot");
+    out.push_back(s);
+  }
+  return out;
+}
+
+// Failure modes (CLUSTERS.md 3); the [P] factors are scenario inputs.
+void read_failure(TableReader& t, models::InflationParams& f) {
+  f.failure = t.enum_or("failure", models::InflationFailure::kNone,
+                        {{"none", models::InflationFailure::kNone},
+                         {"no_inflate", models::InflationFailure::kNoInflate},
+                         {"collapse", models::InflationFailure::kCollapse}});
+  f.no_inflate_factor = t.number_or("no_inflate_factor", 0.01, "", {0.0, 1.0, false, true});
+  if (f.failure == models::InflationFailure::kCollapse) {
+    f.collapse_time_s = t.number("collapse_time_s", "s", Range::non_negative());
+    f.collapse_duration_s = t.number_or("collapse_duration_s", 0.5, "s", Range::positive());
+  } else {
+    for (const char* key : {"collapse_time_s", "collapse_duration_s"}) {
+      if (t.has(key)) t.fail(key, "only allowed with failure = \"collapse\"");
+    }
+  }
+}
+
+// Inflation schedule: Eq. 33's keys or a list of stages (CLUSTERS.md 3); durations and reef cuts
+// are counted from line stretch (MODEL.md 4).
 void read_inflation(TableReader t, system::ParachuteParams& p) {
   models::InflationParams f;
   f.line_stretch_time_s = t.number("line_stretch_time_s", "s", Range::non_negative());
-  f.inflation_duration_s = t.number("inflation_duration_s", "s", Range::non_negative());
-  f.reef_cut_time_s = t.number("reef_cut_time_s", "s", Range::non_negative());
-  f.disreef_duration_s = t.number("disreef_duration_s", "s", Range::non_negative());
-  f.reef_ratio = t.number("reef_ratio", "", {0.0, 1.0, false, true});
-  f.exponent = t.number_or("exponent", 1.0, "", Range::closed(1.0, 100.0));
-  f.overinflation_factor = t.number_or("overinflation_factor", 1.0, "", Range::closed(1.0, 10.0));
+  std::vector<TableReader> stages;
+  if (t.has("stages")) {
+    for (const char* key : {"inflation_duration_s", "reef_cut_time_s", "disreef_duration_s",
+                            "reef_ratio", "exponent", "overinflation_factor"}) {
+      if (t.has(key)) {
+        t.fail(key,
+               "not allowed with stages (each stage has ratio, start_s, fill_time_s, "
+               "exponent and overshoot)");
+      }
+    }
+    stages = t.tables("stages", 1, 32);
+    f.stages = read_stages(stages);
+    if (t.has("skip")) {
+      f.skip_stage =
+          static_cast<int>(t.integer_or("skip", 0, 0, static_cast<long>(f.stages.size()) - 2));
+    }
+  } else {
+    if (t.has("skip")) t.fail("skip", "only allowed with stages");
+    f.inflation_duration_s = t.number("inflation_duration_s", "s", Range::non_negative());
+    f.reef_cut_time_s = t.number("reef_cut_time_s", "s", Range::non_negative());
+    f.disreef_duration_s = t.number("disreef_duration_s", "s", Range::non_negative());
+    f.reef_ratio = t.number("reef_ratio", "", {0.0, 1.0, false, true});
+    f.exponent = t.number_or("exponent", 1.0, "", Range::closed(1.0, 100.0));
+    f.overinflation_factor = t.number_or("overinflation_factor", 1.0, "", Range::closed(1.0, 10.0));
+  }
   f.overinflation_relax_ratio =
       t.number_or("overinflation_relax_ratio", 0.5, "", Range::positive());
+  read_failure(t, f);
   try {
     models::validate(f);
+  } catch (const models::InflationStageError& e) {
+    stages[static_cast<std::size_t>(e.stage())].fail(e.key(), e.what());
   } catch (const std::invalid_argument& e) {
     t.fail("", e.what());
   }
   p.inflation = f;
-  t.finish();
+  finish_listing(t, f.stages.empty()
+                        ? "line_stretch_time_s, inflation_duration_s, reef_cut_time_s, "
+                          "disreef_duration_s, reef_ratio, exponent, overinflation_factor, "
+                          "overinflation_relax_ratio, failure, no_inflate_factor, "
+                          "collapse_time_s, collapse_duration_s (or stages instead of the Eq. 33 "
+                          "keys)"
+                        : "line_stretch_time_s, stages, skip, overinflation_relax_ratio, failure, "
+                          "no_inflate_factor, collapse_time_s, collapse_duration_s");
 }
 
 // A canopy's mass model (the `canopy_table` sub-table: [parachute.canopy], or geometry in a

@@ -22,6 +22,10 @@ enum class EventKind {
   kReefedInflationEnd,
   kReefCut,
   kFullOpen,
+  kStageStart,     // a general inflation schedule's stage k starts (CLUSTERS.md 3)
+  kStageEnd,       // ... and its ramp ends
+  kCollapseStart,  // inflation failure "collapse"
+  kCollapseEnd,
 };
 
 /// A scalar event function and what to do when it crosses zero.

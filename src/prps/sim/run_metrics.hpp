@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "prps/sim/events.hpp"
@@ -128,9 +129,14 @@ void accumulate_metrics(const system::PrpsModel& model, double t, const Vec<L::k
 /// The name of an event kind in outputs ("line_stretch", "ground", ...).
 const char* to_string(EventKind kind);
 
-/// Events of each canopy's opening sequence: line stretch (L reaching L0 while paying out), end
-/// of reefed inflation, reef cut and full open (from its Eq. 33 schedule), named with the
-/// canopy's suffix ("reef_cut_main2").
+/// Absolute times of the located boundaries of one inflation schedule, with their kinds and
+/// names: Eq. 33's end of reefed inflation, reef cut and full open, or every stage start and end of
+/// a general schedule ("stage1_start"), and the ends of a collapse.
+std::vector<std::tuple<EventKind, std::string, double>> inflation_boundaries(
+    const models::InflationSchedule& schedule);
+
+/// Events of each canopy's opening sequence: line stretch (L reaching L0 while paying out) and the
+/// boundaries of its inflation schedule, named with the canopy's suffix ("reef_cut_main2").
 template <class L>
 std::vector<Event<L::kNy>> model_events(const system::PrpsModel& model, const Vec<L::kNy>& y0) {
   using Y = Vec<L::kNy>;
@@ -145,16 +151,11 @@ std::vector<Event<L::kNy>> model_events(const system::PrpsModel& model, const Ve
                         EventKind::kLineStretch, i});
     }
     if (!model.inflation(i)) continue;
-    const models::InflationBoundaries& b = model.inflation(i)->boundaries();
-    const std::array<std::pair<EventKind, double>, 3> stages{
-        {{EventKind::kReefedInflationEnd, b.reefed_s},
-         {EventKind::kReefCut, b.reef_cut_s},
-         {EventKind::kFullOpen, b.full_open_s}}};
-    for (const auto& [kind, time] : stages) {
+    for (const auto& [kind, name, time] : inflation_boundaries(*model.inflation(i))) {
       if (time <= 0.0) continue;
       const double t_b = time;
-      events.push_back({std::string(to_string(kind)) + suffix,
-                        [t_b](double t, const Y&) { return t - t_b; }, +1, false, kind, i});
+      events.push_back(
+          {name + suffix, [t_b](double t, const Y&) { return t - t_b; }, +1, false, kind, i});
     }
   }
   return events;

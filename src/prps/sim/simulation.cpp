@@ -81,8 +81,46 @@ const char* to_string(EventKind kind) {
       return "reef_cut";
     case EventKind::kFullOpen:
       return "full_open";
+    case EventKind::kStageStart:
+      return "stage_start";
+    case EventKind::kStageEnd:
+      return "stage_end";
+    case EventKind::kCollapseStart:
+      return "collapse_start";
+    case EventKind::kCollapseEnd:
+      return "collapse_end";
   }
   return "event";
+}
+
+std::vector<std::tuple<EventKind, std::string, double>> inflation_boundaries(
+    const models::InflationSchedule& schedule) {
+  std::vector<std::tuple<EventKind, std::string, double>> out;
+  const auto add = [&out](EventKind kind, std::string name, double t) {
+    out.emplace_back(kind, std::move(name), t);
+  };
+  const models::InflationParams& p = schedule.params();
+  if (p.failure == models::InflationFailure::kNoInflate) return out;
+  if (schedule.is_eq33()) {
+    // Eq. 33 keeps its names (the paper's stage times in the summary).
+    const models::InflationBoundaries& b = schedule.boundaries();
+    add(EventKind::kReefedInflationEnd, to_string(EventKind::kReefedInflationEnd), b.reefed_s);
+    add(EventKind::kReefCut, to_string(EventKind::kReefCut), b.reef_cut_s);
+    add(EventKind::kFullOpen, to_string(EventKind::kFullOpen), b.full_open_s);
+  } else {
+    // Every stage's start and ramp end: the kinks of f_inf(t).
+    const auto& stages = schedule.stages();
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+      add(EventKind::kStageStart, fmt::format("stage{}_start", k), stages[k].start_s);
+      add(EventKind::kStageEnd, fmt::format("stage{}_end", k), stages[k].end_s);
+    }
+  }
+  if (p.failure == models::InflationFailure::kCollapse) {
+    add(EventKind::kCollapseStart, to_string(EventKind::kCollapseStart),
+        schedule.collapse_start_s());
+    add(EventKind::kCollapseEnd, to_string(EventKind::kCollapseEnd), schedule.collapse_end_s());
+  }
+  return out;
 }
 
 std::vector<Column> history_columns(const system::PrpsModel& model) {
