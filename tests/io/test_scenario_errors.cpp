@@ -60,7 +60,7 @@ std::string stages(int k, const std::string& bad, const std::string& extra = "")
 const std::string kStagesOutOfOrder = stages(2, "{ratio = 1.0, start_s = 8.0, fill_time_s = 2.0}");
 const std::string kRatiosDown = stages(1, "{ratio = 0.05, start_s = 10.0, fill_time_s = 1.5}");
 const std::string kRatioAboveOne = stages(2, "{ratio = 1.5, start_s = 16.0, fill_time_s = 2.0}");
-const std::string kUnknownStageKey = stages(0, "{ratio = 0.06, fill_time = 1.0}");
+const std::string kUnknownStageKey = stages(0, "{ratio = 0.06, fill_time_s = 1.0, overshot = 1.1}");
 const std::string kEq33KeyWithStages = stages(-1, "", "reef_ratio = 0.45");
 const std::string kBadFailure = stages(-1, "", "failure = \"burst\"");
 const std::string kBadSkip = stages(-1, "", "skip = 2");
@@ -146,7 +146,7 @@ const BadCase kCases[] = {
     {"inflation unknown stage key",
      "[initial]",
      kUnknownStageKey.c_str(),
-     {"bad.toml:36:", "unknown key 'parachute.inflation.stages[0].fill_time'", "did you mean",
+     {"bad.toml:36:", "unknown key 'parachute.inflation.stages[0].overshot'", "did you mean",
       "allowed keys: ratio, start_s, fill_time_s, exponent, overshoot"}},
     {"inflation eq33 key with stages",
      "[initial]",
