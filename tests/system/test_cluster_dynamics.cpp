@@ -332,5 +332,35 @@ TEST(ClusterReference, SrbThreeMainsLeadCanopyTakesThePeakLoad) {
   EXPECT_LT(h.at(last, h.index("cluster_load_factor")), 1.05);
 }
 
+// Rate of descent at standard sea level (CLUSTERS.md 5) at the end of an Orion-like run, after
+// the three inflation stages of each main (CLUSTERS.md 6b).
+double orion_like_final_rod_sl(const std::string& file, std::size_t mains) {
+  const io::Scenario sc = io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + file);
+  const sim::RunResult r = run(sc);
+  EXPECT_EQ(r.status, sim::RunStatus::kGround) << r.message;
+  EXPECT_EQ(r.metrics.canopies.size(), mains);
+  const auto& h = r.history;
+  return h.at(h.rows() - 1, h.index("rate_of_descent_sl"));
+}
+
+// CLUSTERS.md 6b estimates 7.6 m/s on three and 9.3 m/s on two from CdS 880 m^2 per main on
+// 9 525 kg, as one composite canopy of the summed drag area. prps lands 8.7 % and 6.0 % faster,
+// with no constant tuned: each main flies out by 11.4 deg (9.7 deg on two), which tilts its axial
+// force and lowers Table 3's C_A (0.5755 - 0.8091 alpha^2), the canopies overlap as contact
+// spheres (drag-area factor 0.950, 0.963 on two; [P] contact constants), and the canopies' own
+// weight (136 kg each [P]) hangs under them too. The tests hold the measured values to 1 %
+// (docs/validation.md, "Clusters").
+TEST(ClusterReference, OrionLikeMainsLandFasterThanTheCompositeCanopyEstimate) {
+  const double rod_sl = orion_like_final_rod_sl("orion_like_mains.toml", 3);
+  EXPECT_NEAR(rod_sl, 8.26, 0.01 * 8.26);
+  EXPECT_GT(rod_sl, 7.6);
+}
+
+TEST(ClusterReference, OrionLikeOneMainOutMeetsTheTwoMainRequirement) {
+  const double rod_sl = orion_like_final_rod_sl("orion_like_one_main_out.toml", 2);
+  EXPECT_NEAR(rod_sl, 9.86, 0.01 * 9.86);
+  EXPECT_LE(rod_sl, 10.06);  // the requirement on two mains [S]
+}
+
 }  // namespace
 }  // namespace prps::system
