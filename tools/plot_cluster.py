@@ -6,29 +6,16 @@ Writes cluster_loads.png (each canopy's riser tension and load share, the cluste
 cluster_flyout.png (fly-out angles, contact gap) and cluster_from_below.png (the canopy centres
 relative to the payload, seen from below, over time). OUT_DIR defaults to RUN_DIR.
 """
-import csv
 import json
 import os
 import sys
 
-import matplotlib
+# The run-folder reader and the figure writer of the paper's figures (same folder); importing
+# plot also selects the Agg backend before pyplot loads.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from plot import read, save  # noqa: E402
 
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(run_dir):
-    with open(os.path.join(run_dir, "history.csv"), newline="") as f:
-        rows = list(csv.reader(f))
-    header, data = rows[0], rows[1:]
-    return {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
-
-
-def save(fig, out, name):
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, name), dpi=80)
-    plt.close(fig)
-    print("wrote", os.path.join(out, name))
 
 
 def main(run_dir, out):
