@@ -6,8 +6,16 @@ add_executable(prps_tests ${PRPS_TEST_SOURCES})
 target_link_libraries(prps_tests PRIVATE prps_lib GTest::gtest GTest::gtest_main GTest::gmock
                                          prps_warnings)
 target_include_directories(prps_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# PRPS_REFERENCE_BUILD: the optimized, unsanitized build that tests/data/paper_reference was
+# made with, where the paper-reference histories must agree to round-off (1e-12).
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT PRPS_SANITIZE)
+  set(PRPS_REFERENCE_BUILD 1)
+else()
+  set(PRPS_REFERENCE_BUILD 0)
+endif()
 target_compile_definitions(prps_tests PRIVATE PRPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                              PRPS_CLI_PATH="$<TARGET_FILE:prps>")
+                                              PRPS_CLI_PATH="$<TARGET_FILE:prps>"
+                                              PRPS_REFERENCE_BUILD=${PRPS_REFERENCE_BUILD})
 add_dependencies(prps_tests prps)
 gtest_discover_tests(prps_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 

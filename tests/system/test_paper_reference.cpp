@@ -5,7 +5,9 @@
 // Equations of motion: qdot, udot and the riser tension at states spread over both paper runs
 // (deployment, line stretch, reefed and disreefed inflation, descent) equal the old code's to
 // 1e-12 relative. Histories: srb_validation to 1e-12 over the whole run. end_to_end to 1e-12
-// until its first line stretch; after it the two builds differ by their floating-point
+// until its first line stretch (in the optimized build the data came from; a sanitizer or
+// debug build rounds differently, and the 2 000 steps of a history grow that to 5e-10, so
+// those builds are held to 1e-8); after it the two builds differ by their floating-point
 // contraction (the same sums fused into different FMAs, ~1e-16 per evaluation), which the
 // tension-only riser snapping taut amplifies (a grazing second line stretch moves by ~1e-9 s),
 // so the whole run is held to 1e-5 of each column's range (docs/validation.md, "Clusters").
@@ -58,6 +60,12 @@ io::Scenario paper_case(const std::string& name) {
 
 // Largest |new - old| / (range of the column) over the reference rows with t < t_max, and the
 // column where it occurs.
+#if PRPS_REFERENCE_BUILD
+constexpr double kHistoryTolerance = 1e-12;
+#else
+constexpr double kHistoryTolerance = 1e-8;
+#endif
+
 std::pair<double, std::string> history_difference(const std::string& name, double t_max) {
   const Table ref = read_csv(data_file(name + ".csv"));
   const io::Scenario sc = paper_case(name);
@@ -87,12 +95,12 @@ std::pair<double, std::string> history_difference(const std::string& name, doubl
 
 TEST(PaperReference, SrbValidationHistoryEqualsTheOldCode) {
   const auto [d, column] = history_difference("srb_validation", 1e9);
-  EXPECT_LE(d, 1e-12) << column;
+  EXPECT_LE(d, kHistoryTolerance) << column;
 }
 
 TEST(PaperReference, EndToEndHistoryEqualsTheOldCodeUntilLineStretch) {
   const auto [d, column] = history_difference("end_to_end", 1.28);
-  EXPECT_LE(d, 1e-12) << column;
+  EXPECT_LE(d, kHistoryTolerance) << column;
   const auto [d_all, column_all] = history_difference("end_to_end", 1e9);
   EXPECT_LE(d_all, 1e-5) << column_all;
 }

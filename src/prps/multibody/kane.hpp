@@ -44,16 +44,22 @@ struct KaneSystem {
 
 namespace detail {
 
-/// Copies the strict upper triangle onto the lower one.
+/// Copies the strict upper triangle onto the lower one (loops above kUnrolledSolveSize).
 template <int NU>
 void mirror_upper(Mat<NU, NU>& M) {
-  math::static_for<0, NU>([&](auto jc) {
-    constexpr int j = decltype(jc)::value;
-    math::static_for<j + 1, NU>([&](auto ic) {
-      constexpr int i = decltype(ic)::value;
-      M(i, j) = M(j, i);
+  if constexpr (NU > kUnrolledSolveSize) {
+    for (int j = 0; j < NU; ++j) {
+      for (int i = j + 1; i < NU; ++i) M(i, j) = M(j, i);
+    }
+  } else {
+    math::static_for<0, NU>([&](auto jc) {
+      constexpr int j = decltype(jc)::value;
+      math::static_for<j + 1, NU>([&](auto ic) {
+        constexpr int i = decltype(ic)::value;
+        M(i, j) = M(j, i);
+      });
     });
-  });
+  }
 }
 
 /// A run of consecutive speed indices in a sorted compact column list: compact slots
@@ -285,26 +291,27 @@ Vec<NU> solve_udot(const KaneSystem<NU>& sys) {
   return solve_spd_or_lu<NU>(M, sys.rhs);
 }
 
-/// solve_udot for a system assembled for the topology `Topo`, using what the assembly guarantees:
-/// the root's three translation speeds have the block m_total * I (every body's V holds the
-/// identity there), so they are eliminated in closed form first and the Cholesky factorization
-/// runs on the 9 x 9 Schur complement S = M_RR - B B^T / m (B = M_RT). The serial chain of pivots
-/// shrinks from 12 to 9 (6 % of an evaluation's time, docs/performance.md). Falls back to
-/// the full solve when S is not positive definite.
+namespace detail {
+
+/// The speeds other than the root's translation, in increasing order (solve_udot<Topo>).
 template <const auto& Topo>
-Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
+inline constexpr std::array<int, kNuOf<Topo> - 3> kNonTranslationSpeeds = [] {
+  constexpr int t = Topo.plan.bodies[0].columns.translation;
+  std::array<int, kNuOf<Topo> - 3> r{};
+  int n = 0;
+  for (int i = 0; i < kNuOf<Topo>; ++i) {
+    if (i < t || i >= t + 3) r[n++] = i;
+  }
+  return r;
+}();
+
+/// solve_udot<Topo> fully unrolled (kUnrolledSolveSize or fewer non-translation speeds).
+template <const auto& Topo>
+Vec<kNuOf<Topo>> solve_udot_schur_unrolled(const KaneSystem<kNuOf<Topo>>& sys) {
   constexpr int NU = kNuOf<Topo>;
   constexpr int NR = NU - 3;
   constexpr int t = Topo.plan.bodies[0].columns.translation;
-  // The other speeds, in increasing order.
-  constexpr std::array<int, NR> R = [] {
-    std::array<int, NR> r{};
-    int n = 0;
-    for (int i = 0; i < NU; ++i) {
-      if (i < t || i >= t + 3) r[n++] = i;
-    }
-    return r;
-  }();
+  constexpr const std::array<int, NR>& R = kNonTranslationSpeeds<Topo>;
   using math::static_for;
   const Mat<NU, NU>& M = sys.mass_matrix;
   const double inv_m = 1.0 / M(t, t);
@@ -354,6 +361,157 @@ Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
   });
   x.template segment<3>(t) = inv_m * r_left;
   return x;
+}
+
+/// How a topology's generalized mass matrix splits for the block solve (solve_udot_blocks).
+/// The first body with two or more children (the payload of a cluster, or its confluence
+/// riser) branches the tree. The speeds that move only bodies of one of its child subtrees (a
+/// leg: its riser's and canopy's rotations and its riser length) form that subtree's block;
+/// every other speed (the root's, the branching path's) is on the border. Speeds of different
+/// blocks move no common body, so M is zero between blocks: a block-arrowhead matrix.
+/// block_count stays 0 when the tree does not branch or its blocks differ in size.
+template <int NU, int NB>
+struct BlockPlan {
+  int block_count = 0;
+  int block_size = 0;
+  int border_size = 0;
+  std::array<std::array<int, NU>, NB> block{};  // speeds of each block, ascending
+  std::array<int, NU> border{};                 // the border speeds, ascending
+};
+
+template <const auto& Topo>
+constexpr BlockPlan<kNuOf<Topo>, kNbOf<Topo>> make_block_plan() {
+  constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
+  static_assert(NB <= 32, "body sets are 32-bit masks");
+  BlockPlan<NU, NB> plan;
+  // The bodies each speed moves: those whose Omega or V has its column (every body for the
+  // root's translation).
+  std::array<unsigned, NU> moves{};
+  for (int k = 0; k < NB; ++k) {
+    const SpeedColumns<NU>& c = Topo.plan.bodies[k].columns;
+    for (int a = 0; a < c.omega_count; ++a) moves[c.omega[a]] |= 1u << k;
+    for (int a = 0; a < c.v_count; ++a) moves[c.v[a]] |= 1u << k;
+    for (int i = 0; i < 3; ++i) moves[c.translation + i] |= 1u << k;
+  }
+  std::array<int, NB> children{};
+  std::array<unsigned, NB> subtree{};
+  for (int k = NB - 1; k >= 0; --k) {
+    subtree[k] |= 1u << k;
+    const int parent = Topo.bodies[k].joint.parent;
+    if (parent >= 0) {
+      ++children[parent];
+      subtree[parent] |= subtree[k];
+    }
+  }
+  int branch = -1;
+  for (int k = 0; k < NB && branch < 0; ++k) {
+    if (children[k] >= 2) branch = k;
+  }
+  if (branch < 0) return plan;
+  std::array<bool, NU> in_block{};
+  int count = 0;
+  for (int k = 0; k < NB; ++k) {
+    if (Topo.bodies[k].joint.parent != branch) continue;
+    int n = 0;
+    for (int j = 0; j < NU; ++j) {
+      if (moves[j] != 0 && (moves[j] & ~subtree[k]) == 0) {
+        plan.block[count][n++] = j;
+        in_block[j] = true;
+      }
+    }
+    if (count > 0 && n != plan.block_size) return BlockPlan<NU, NB>{};
+    plan.block_size = n;
+    ++count;
+  }
+  for (int j = 0; j < NU; ++j) {
+    if (!in_block[j]) plan.border[plan.border_size++] = j;
+  }
+  plan.block_count = plan.block_size > 0 ? count : 0;
+  return plan;
+}
+
+template <const auto& Topo>
+inline constexpr BlockPlan<kNuOf<Topo>, kNbOf<Topo>> kBlockPlan = make_block_plan<Topo>();
+
+/// solve_udot for a branching tree (a cluster) by block elimination of the arrowhead matrix
+/// (BlockPlan): each block A_c (a leg, 6 x 6) is factorized with its coupling C_c to the border
+/// and its right side, Z_c = A_c^-1 [C_c r_c]; the border solves its Schur complement
+/// S = M_bb - sum C_c^T A_c^-1 C_c; each block then back-substitutes x_c = A_c^-1 (r_c - C_c
+/// x_b). Every factorization is a small fixed-size one, unrolled; the work grows with the
+/// number of legs instead of with the cube of the number of speeds. Falls back to the full solve
+/// when a block or the border is not positive definite.
+template <const auto& Topo>
+Vec<kNuOf<Topo>> solve_udot_blocks(const KaneSystem<kNuOf<Topo>>& sys) {
+  constexpr int NU = kNuOf<Topo>;
+  constexpr const auto& plan = kBlockPlan<Topo>;
+  constexpr int P = plan.block_size, NBd = plan.border_size;
+  using math::static_for;
+  const Mat<NU, NU>& M = sys.mass_matrix;
+  // Entry (i, j) of the symmetric M from its upper triangle.
+  const auto upper = [&M](int i, int j) { return i <= j ? M(i, j) : M(j, i); };
+  Mat<NBd, NBd> S;
+  Vec<NBd> y;
+  static_for<0, NBd>([&](auto ac) {
+    constexpr int a = decltype(ac)::value;
+    static_for<0, NBd>([&](auto ec) {
+      constexpr int e = decltype(ec)::value;
+      S(a, e) = upper(plan.border[a], plan.border[e]);
+    });
+    y[a] = sys.rhs[plan.border[a]];
+  });
+  // Per block, transposed (one row per right side, contiguous per unknown): [C_c r_c]^T and
+  // Z_c^T = (A_c^-1 [C_c r_c])^T.
+  std::array<Mat<NBd + 1, P>, plan.block_count> Zt;
+  for (int c = 0; c < plan.block_count; ++c) {
+    const std::array<int, NU>& speeds = plan.block[c];
+    Mat<P, P> A;
+    Mat<NBd + 1, P> C_r_t;
+    static_for<0, P>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      static_for<0, P>([&](auto ec) {
+        constexpr int e = decltype(ec)::value;
+        A(a, e) = upper(speeds[a], speeds[e]);
+      });
+      static_for<0, NBd>([&](auto mc) {
+        constexpr int m = decltype(mc)::value;
+        C_r_t(m, a) = upper(speeds[a], plan.border[m]);
+      });
+      C_r_t(NBd, a) = sys.rhs[speeds[a]];
+    });
+    if (!cholesky_solve_rows<P, NBd + 1>(A, C_r_t, Zt[c])) return solve_udot<NU>(sys);
+    const auto Ct = C_r_t.template topRows<NBd>();
+    S.noalias() -= Ct * Zt[c].template topRows<NBd>().transpose();
+    y.noalias() -= Ct * Zt[c].row(NBd).transpose();
+  }
+  Vec<NBd> x_b;
+  if (!cholesky_solve<NBd>(S, y, x_b)) return solve_udot<NU>(sys);
+  Vec<NU> x;
+  for (int m = 0; m < NBd; ++m) x[plan.border[m]] = x_b[m];
+  for (int c = 0; c < plan.block_count; ++c) {
+    const Vec<P> x_c = Zt[c].row(NBd).transpose() - Zt[c].template topRows<NBd>().transpose() * x_b;
+    for (int a = 0; a < P; ++a) x[plan.block[c][a]] = x_c[a];
+  }
+  return x;
+}
+
+}  // namespace detail
+
+/// solve_udot for a system assembled for the topology `Topo`, using what the assembly guarantees:
+/// the root's three translation speeds have the block m_total * I (every body's V holds the
+/// identity there), so they are eliminated in closed form first and the Cholesky factorization
+/// runs on the 9 x 9 Schur complement S = M_RR - B B^T / m (B = M_RT). The serial chain of pivots
+/// shrinks from 12 to 9 (6 % of an evaluation's time, docs/performance.md). Falls back to
+/// the full solve when S is not positive definite.
+/// A branching tree (a cluster) is solved by blocks instead (solve_udot_blocks).
+template <const auto& Topo>
+Vec<kNuOf<Topo>> solve_udot(const KaneSystem<kNuOf<Topo>>& sys) {
+  if constexpr (detail::kBlockPlan<Topo>.block_count >= 2) {
+    return detail::solve_udot_blocks<Topo>(sys);
+  } else if constexpr (kNuOf<Topo> - 3 <= kUnrolledSolveSize) {
+    return detail::solve_udot_schur_unrolled<Topo>(sys);
+  } else {
+    return solve_udot<kNuOf<Topo>>(sys);
+  }
 }
 
 }  // namespace prps::multibody

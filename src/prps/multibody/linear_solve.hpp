@@ -20,6 +20,9 @@ namespace prps::multibody {
 /// Which triangle of a symmetric matrix a routine reads or writes.
 enum class Triangle { kLower, kUpper, kFull };
 
+/// The largest system solved by fully unrolled code; larger ones run loops (cholesky_solve).
+inline constexpr int kUnrolledSolveSize = 12;
+
 namespace detail {
 
 /// Element (R, C), R >= C, of the lower triangle of a symmetric matrix stored in the triangle
@@ -34,24 +37,57 @@ template <Triangle Part, int R, int C, class MatT>
   }
 }
 
-}  // namespace detail
+/// cholesky_solve's factorization and substitutions as loops over contiguous column segments:
+/// the matrix is first copied into a lower triangle (transposed when the upper one holds it),
+/// so each pivot's update of a trailing column is one vectorized multiply-subtract.
+template <int N, Triangle Part>
+bool cholesky_solve_loops(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
+  Mat<N, N> W;
+  if constexpr (Part == Triangle::kUpper) {
+    W = M.transpose();
+  } else {
+    W = M;
+  }
+  Vec<N> inv_d;
+  bool positive = true;
+  x = b;
+  for (int j = 0; j < N; ++j) {
+    const double d = W(j, j);
+    positive = positive && d > 0.0;
+    inv_d[j] = 1.0 / d;
+    for (int c = j + 1; c < N; ++c) {
+      const double l_cj = W(c, j) * inv_d[j];
+      W.col(c).segment(c, N - c) -= l_cj * W.col(j).segment(c, N - c);
+      x[c] -= l_cj * x[j];
+    }
+    W.col(j).tail(N - 1 - j) *= inv_d[j];
+  }
+  if (!positive) return false;
+  x = x.cwiseProduct(inv_d);
+  for (int j = N - 1; j >= 0; --j) {
+    x[j] -= W.col(j).tail(N - 1 - j).dot(x.tail(N - 1 - j));
+  }
+  return true;
+}
 
-/// Solves M x = b reading only the triangle `Part` of M (kLower or kUpper), by the
-/// square-root-free Cholesky factorization M = L D L^T (L unit lower triangular, D diagonal).
-/// Returns false (x unspecified) when a pivot of D is not positive, i.e. M is not symmetric
-/// positive definite.
-///
-/// Right-looking (outer-product) form with the forward substitution carried along as an extra
-/// column: each pivot updates the trailing lower triangle and the right side by independent
-/// operations, so the only serial chain is pivot -> reciprocal -> next pivot; no square roots;
-/// every loop unrolled at compile time. 12 x 12 (callgrind, g++ 12 -O3): 3 390 instructions for
-/// the loop-based L L^T form with dot-product inner loops, ~2 100 for this one, and about 40 %
-/// less time (the old form was bound by the latency of its reductions); BM_SolveCholesky in
-/// bench/bench_eom.cpp.
-template <int N, Triangle Part = Triangle::kLower>
-bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
-  static_assert(Part == Triangle::kLower || Part == Triangle::kUpper, "one triangle is read");
-  using detail::lower_at;
+/// x_r -= f x_s for the unknowns r and s of a right-hand side: the entries of a vector, or the
+/// columns r and s of the transposed right sides of a multi-column solve (contiguous, so the
+/// loop vectorizes; Eigen's block operations there were left as out-of-line calls, 2 500
+/// instructions per cluster evaluation).
+template <class X>
+[[gnu::always_inline]] inline void subtract_scaled(X& x, int r, double f, int s) {
+  if constexpr (X::ColsAtCompileTime == 1) {
+    x[r] -= f * x[s];
+  } else {
+    for (int k = 0; k < X::RowsAtCompileTime; ++k) x(k, r) -= f * x(k, s);
+  }
+}
+
+/// cholesky_solve fully unrolled (kUnrolledSolveSize unknowns or fewer), for one right-hand
+/// side (a vector) or several at once (the rows of a K x N matrix, the right sides transposed:
+/// one factorization for all; the block solve of kane.hpp).
+template <int N, Triangle Part, class X>
+bool cholesky_solve_unrolled(const Mat<N, N>& M, const X& b, X& x) {
   using math::static_for;
   Mat<N, N> W = M;  // the trailing matrix, then L (unit diagonal implied), in the triangle Part
   Vec<N> inv_d;
@@ -69,7 +105,7 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
         constexpr int r = decltype(rc)::value;
         lower_at<Part, r, c>(W) -= l_cj * lower_at<Part, r, j>(W);
       });
-      x[c] -= l_cj * x[j];  // L y = b, one column at a time
+      subtract_scaled(x, c, l_cj, j);  // L y = b, one column at a time
     });
     static_for<j + 1, N>([&](auto rc) {
       constexpr int r = decltype(rc)::value;
@@ -80,15 +116,56 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
   // D z = y, L^T x = z. Each x[j] sums its terms from the last row up, so the newest unknown,
   // x[j + 1], enters last: the serial chain of the back substitution is one multiply-add per
   // unknown instead of N - 1 - j (the older terms are summed while x[j + 1] is computed).
-  x = x.cwiseProduct(inv_d);
+  if constexpr (X::ColsAtCompileTime == 1) {
+    x = x.cwiseProduct(inv_d);
+  } else {
+    x = x * inv_d.asDiagonal();
+  }
   static_for<0, N>([&](auto ic) {
     constexpr int j = N - 1 - decltype(ic)::value;
     static_for<j + 1, N>([&](auto rc) {
       constexpr int r = N + j - decltype(rc)::value;
-      x[j] -= lower_at<Part, r, j>(W) * x[r];
+      subtract_scaled(x, j, lower_at<Part, r, j>(W), r);
     });
   });
   return true;
+}
+
+}  // namespace detail
+
+/// Solves M x = b reading only the triangle `Part` of M (kLower or kUpper), by the
+/// square-root-free Cholesky factorization M = L D L^T (L unit lower triangular, D diagonal).
+/// Returns false (x unspecified) when a pivot of D is not positive, i.e. M is not symmetric
+/// positive definite.
+///
+/// Right-looking (outer-product) form with the forward substitution carried along as an extra
+/// column: each pivot updates the trailing lower triangle and the right side by independent
+/// operations, so the only serial chain is pivot -> reciprocal -> next pivot; no square roots;
+/// every loop unrolled at compile time up to kUnrolledSolveSize unknowns. 12 x 12 (callgrind, g++
+/// 12 -O3): 3 390 instructions for the loop-based L L^T form with dot-product inner loops, ~2 100
+/// for this one, and about 40 % less time (the old form was bound by the latency of its
+/// reductions); BM_SolveCholesky in bench/bench_eom.cpp.
+///
+/// Above kUnrolledSolveSize unknowns (the full-matrix fallback of a cluster) the same one runs as
+/// loops: unrolled, a 27 x 27 system is ~3 300 straight-line updates, each its own template
+/// instance, and one cluster layout's file took minutes to compile.
+template <int N, Triangle Part = Triangle::kLower>
+bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
+  static_assert(Part == Triangle::kLower || Part == Triangle::kUpper, "one triangle is read");
+  if constexpr (N > kUnrolledSolveSize) {
+    return detail::cholesky_solve_loops<N, Part>(M, b, x);
+  } else {
+    return detail::cholesky_solve_unrolled<N, Part, Vec<N>>(M, b, x);
+  }
+}
+
+/// Solves M X = B for K right sides at once (one factorization), given and returned transposed:
+/// Bt = B^T and Xt = X^T (K x N). Reads the triangle `Part` of M; N up to kUnrolledSolveSize.
+/// Returns false when M is not positive definite.
+template <int N, int K, Triangle Part = Triangle::kLower>
+bool cholesky_solve_rows(const Mat<N, N>& M, const Mat<K, N>& Bt, Mat<K, N>& Xt) {
+  static_assert(N <= kUnrolledSolveSize, "unrolled: small blocks only");
+  return detail::cholesky_solve_unrolled<N, Part, Mat<K, N>>(M, Bt, Xt);
 }
 
 /// Solves M x = b by LU with partial pivoting (Eigen): the reference and the fallback.
