@@ -36,6 +36,10 @@ deps:
 	@[ report/node_modules/.package-lock.json -nt report/package-lock.json ] || \
 	  (cd report && npm ci --no-audit --no-fund --ignore-scripts)
 
+# ccache (CMakeLists.txt) with paths relative to the checkout, for every build here: a fresh
+# clone anywhere on a machine that has built the same sources compiles from the cache.
+CCACHE_ENV := CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=true
+
 # With MPI when it is installed (issue 5: `prps mc` under mpirun, tested by mc_mpi_equivalence).
 configure: deps
 	@mpi=$$(command -v mpicxx > /dev/null && echo ON || echo OFF); \
@@ -46,7 +50,7 @@ configure: deps
 	fi
 
 build: configure
-	cmake --build $(BUILD_DIR) -j $(JOBS)
+	$(CCACHE_ENV) cmake --build $(BUILD_DIR) -j $(JOBS)
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.
@@ -84,20 +88,25 @@ format:
 clean:
 	rm -rf $(BUILD_DIR)
 
-# Sanitized suite: library + tests with ASan + UBSan at -O1 -g1 (line tables for the reports,
-# Eigen's bounds asserts on), no benchmark or Python module. ccache ignores the checkout's path,
-# so a fresh clone in the same place as the last one compiles from the cache.
+# Sanitized suite: library + tests with ASan + UBSan at -O1 with line tables (for the reports;
+# Eigen's bounds asserts on), no benchmark or Python module. Built with clang: the same build
+# took 9 min against GCC's 14 on the project machine (the per-layout equation files compile
+# about 3x faster). The long physics integrations (ClusterDynamics: 100 s conservation and
+# symmetry runs at 1e-10 tolerance) are left to the normal suite: they run the code paths the
+# short tests run here (every layout and load, ClusterLayouts and BlockSolve), only for longer,
+# and took 19 of the 23 CPU-minutes of the sanitized suite (up to 460 s each under ASan).
 ASAN_DIR ?= build-asan
-SANITIZED_CCACHE := CCACHE_BASEDIR=$(CURDIR) CCACHE_NOHASHDIR=true
+ASAN_EXCLUDE := ^ClusterDynamics\.
 test-asan: deps
 	@if [ ! -f $(ASAN_DIR)/build.ninja ]; then \
-	  cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DPRPS_SANITIZE=ON \
+	  CXX=clang++ cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DPRPS_SANITIZE=ON \
 	    -DPRPS_BUILD_BENCH=OFF -DPRPS_BUILD_PYTHON=OFF; \
 	fi
-	$(SANITIZED_CCACHE) cmake --build $(ASAN_DIR) -j $(JOBS)
+	$(CCACHE_ENV) cmake --build $(ASAN_DIR) -j $(JOBS)
 	cd $(ASAN_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j $(JOBS) -E '$(ASAN_EXCLUDE)'
 
 # libFuzzer target over scenario parsing, validation, model compilation and a short run
 # (fuzz/fuzz_scenario.cpp), built with clang into its own folder; the normal build needs no clang.
@@ -111,7 +120,7 @@ fuzz: deps
 	    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DPRPS_SANITIZE=ON -DPRPS_BUILD_FUZZ=ON \
 	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF -DPRPS_BUILD_PYTHON=OFF; \
 	fi
-	$(SANITIZED_CCACHE) cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scenario
+	$(CCACHE_ENV) cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scenario
 	@mkdir -p $(FUZZ_CORPUS) && find scenarios fuzz/regressions -maxdepth 1 -name '*.toml' -exec cp -n {} $(FUZZ_CORPUS)/ \;
 
 # A bounded one-minute run for CI: any crash, sanitizer report, uncaught exception or hang fails.

@@ -37,6 +37,7 @@ add_custom_command(
 add_custom_target(prps_report_assets DEPENDS ${PRPS_REPORT_ASSETS})
 target_sources(prps PRIVATE ${PRPS_REPORT_ASSETS})
 add_dependencies(prps prps_report_assets)
-# Literals of hundreds of kilobytes are the point of this file (-Wpedantic warns above 64 KiB).
-set_source_files_properties(${PRPS_REPORT_ASSETS} PROPERTIES COMPILE_OPTIONS
-                                                             -Wno-overlength-strings)
+# Literals of hundreds of kilobytes are the point of this file (clang's -Wpedantic warns above
+# 64 KiB). The property is set where the target lives (source properties are per directory).
+set_source_files_properties(${PRPS_REPORT_ASSETS} TARGET_DIRECTORY prps
+                            PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)

@@ -1,6 +1,6 @@
 #pragma once
 // Definitions of the equations of motion (prps_model.hpp's Equations<L>), included only by the
-// files that compile them for each layout (equations_payload.cpp, equations_confluence.cpp).
+// files CMake generates from equations_instance.cpp.in, one per layout.
 //
 // prepare() reads as the pipeline: inflation of each canopy, the chain kinematics (with each
 // canopy's CG placed by its mass model), the kinematic equations, the mass properties and every
