@@ -1,7 +1,10 @@
 #pragma once
 // Shared fixtures for the tests: the SRB system of MODEL.md section 5 and random states.
+#include <algorithm>
+#include <cmath>
 #include <random>
 
+#include "prps/sim/time_history.hpp"
 #include "prps/system/prps_model.hpp"
 
 namespace prps::test {
@@ -21,6 +24,17 @@ inline system::PrpsParams srb_params() {
   p.legs[0].parachute.inertia_B3_kg_m2 = Vec3(2.0e5, 2.5e6, 2.5e6).asDiagonal();
   p.legs[0].parachute.cg_distance_m = 60.0;
   return p;
+}
+
+/// Largest |E - E0| / E_kinetic,0 over a history's rows (E = kinetic + potential energy).
+inline double energy_drift(const sim::TimeHistory& h) {
+  const std::size_t ke = h.index("energy_kinetic"), pe = h.index("energy_potential");
+  const double e0 = h.at(0, ke) + h.at(0, pe), scale = h.at(0, ke);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    worst = std::max(worst, std::abs(h.at(i, ke) + h.at(i, pe) - e0) / scale);
+  }
+  return worst;
 }
 
 /// A random state with every coordinate and speed non-zero and the riser stretched.

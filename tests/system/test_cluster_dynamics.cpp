@@ -17,6 +17,7 @@
 #include "prps/sim/simulation.hpp"
 #include "prps/system/prps_model.hpp"
 #include "prps/system/state_names.hpp"
+#include "test_support.hpp"
 
 namespace prps::system {
 namespace {
@@ -29,16 +30,8 @@ sim::RunResult run(const io::Scenario& sc) {
   return sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
 }
 
-// Largest |E - E0| / E_kinetic,0 over a run's rows.
 double energy_drift(const sim::RunResult& r) {
-  const auto& h = r.history;
-  const std::size_t ke = h.index("energy_kinetic"), pe = h.index("energy_potential");
-  const double e0 = h.at(0, ke) + h.at(0, pe), scale = h.at(0, ke);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < h.rows(); ++i) {
-    worst = std::max(worst, std::abs(h.at(i, ke) + h.at(i, pe) - e0) / scale);
-  }
-  return worst;
+  return test::energy_drift(r.history);
 }
 
 TEST(ClusterLayouts, EveryLayoutParsesAndNamesItsState) {

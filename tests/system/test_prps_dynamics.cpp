@@ -86,12 +86,7 @@ TEST(PrpsDynamics, EnergyIsConservedWithoutDamping) {
   const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
   ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
   const auto& h = r.history;
-  const std::size_t ke = h.index("energy_kinetic"), pe = h.index("energy_potential");
-  const double e0 = h.at(0, ke) + h.at(0, pe), scale = h.at(0, ke);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < h.rows(); ++i) {
-    worst = std::max(worst, std::abs(h.at(i, ke) + h.at(i, pe) - e0) / scale);
-  }
+  const double worst = test::energy_drift(h);
   RecordProperty("relative_energy_drift", fmt::format("{:.3e}", worst));
   EXPECT_LT(worst, 2e-9);
   EXPECT_NEAR(h.at(h.rows() - 1, 0), 100.0, 1e-12);

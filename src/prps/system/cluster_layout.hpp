@@ -6,7 +6,8 @@
 //   confluence: one main riser from B1 to a confluence point, the N legs from its far end
 //               (9 + 6N speeds).
 // The layout is a compile-time constant per (N, form): the Kane core is instantiated for each
-// (multibody/chain.hpp), so every index is a constant and every loop unrolls. One template
+// (multibody/chain.hpp), so every index is a constant and the per-body loops unroll (a cluster's
+// solve goes by leg blocks, multibody/kane.hpp). One template
 // serves every N; nothing is written out per N.
 //
 // Index order (the same index addresses a coordinate and the speed that drives it):
@@ -75,15 +76,20 @@ struct ClusterLayout {
     payload.joint.rate_index = kPayloadRotation;
     payload.joint.position_index = kTranslation;
     payload.joint.velocity_index = kTranslation;
+    // A jointed body: its Euler sequence from the parent, angles and rates from `rotation` on.
+    const auto euler_joint = [](multibody::BodySpec& body, multibody::EulerSequence sequence,
+                                int rotation, int parent, multibody::PointSpec attachment) {
+      body.joint.kind = JointSpec::Kind::kEuler;
+      body.joint.rotation = sequence;
+      body.joint.angle_index = rotation;
+      body.joint.rate_index = rotation;
+      body.joint.parent = parent;
+      body.joint.attachment = attachment;
+    };
     // A riser: universal joint Y then Z (Eq. 5) at its attachment, CG at L/2 along its X (Eq. 16).
-    const auto riser = [](multibody::BodySpec& r, int rotation, int extension, int parent,
-                          multibody::PointSpec attachment) {
-      r.joint.kind = JointSpec::Kind::kEuler;
-      r.joint.rotation = {{Axis::kY, Axis::kZ, Axis::kX}, 2};
-      r.joint.angle_index = rotation;
-      r.joint.rate_index = rotation;
-      r.joint.parent = parent;
-      r.joint.attachment = attachment;
+    const auto riser = [&euler_joint](multibody::BodySpec& r, int rotation, int extension,
+                                      int parent, multibody::PointSpec attachment) {
+      euler_joint(r, {{Axis::kY, Axis::kZ, Axis::kX}, 2}, rotation, parent, attachment);
       r.cg = {extension, Axis::kX, 0.5};
     };
     // The legs' joint point: a fixed point of B1 (payload form, offset set per leg), or the far
@@ -99,13 +105,8 @@ struct ClusterLayout {
       riser(b[riser_body(i)], riser_rotation(i), riser_extension(i), leg_parent, leg_attachment);
       // Canopy: spherical joint at J2 = J1 + L X_B2, riser -> canopy by Y, X, Z (Eq. 6); its CG
       // at Lcm along X_B3 (Eq. 17, set per evaluation).
-      multibody::BodySpec& canopy = b[canopy_body(i)];
-      canopy.joint.kind = JointSpec::Kind::kEuler;
-      canopy.joint.rotation = {{Axis::kY, Axis::kX, Axis::kZ}, 3};
-      canopy.joint.angle_index = canopy_rotation(i);
-      canopy.joint.rate_index = canopy_rotation(i);
-      canopy.joint.parent = riser_body(i);
-      canopy.joint.attachment = {riser_extension(i), Axis::kX, 1.0};
+      euler_joint(b[canopy_body(i)], {{Axis::kY, Axis::kX, Axis::kZ}, 3}, canopy_rotation(i),
+                  riser_body(i), {riser_extension(i), Axis::kX, 1.0});
     }
     return b;
   }

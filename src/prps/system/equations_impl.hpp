@@ -421,13 +421,11 @@ struct EquationsImpl {
         fill == Fill::kAll ? multibody::Triangle::kFull : multibody::Triangle::kUpper);
     multibody::assemble_rhs<L::kTopology>(ws.kin, ws.inertia, ws.loads, ws.kane.rhs);
     if constexpr (L::kConfluence) ws.kane.rhs += ws.direct_force;
-    constexpr int first_ext = L::kConfluence ? L::kConfluenceExtension : L::kFirstLegExtension;
-    bool any_rigid = false;
-    for (int e = first_ext; e < NU; ++e) any_rigid = any_rigid || is_rigid(model, e);
-    if (!any_rigid) {
+    if (!model.any_rigid_riser()) {
       ws.udot = multibody::solve_udot<L::kTopology>(ws.kane);
       return;
     }
+    constexpr int first_ext = L::kConfluence ? L::kConfluenceExtension : L::kFirstLegExtension;
     // Rigid risers: each such L is prescribed (Ldot = 0), so its equation becomes Lddot = 0; the
     // removed row's residual is the constraint tension, the only generalized force along L. Row
     // and column go together (the column multiplies Lddot = 0) so the system stays symmetric.

@@ -73,6 +73,7 @@ PrpsModel::PrpsModel(const PrpsParams& params)
     weight_N_[L::kPayloadBody] = Vec3(-params_.payload.mass_kg * g, 0, 0);
     if constexpr (L::kConfluence) {
       weight_N_[L::kConfluenceBody] = Vec3(-params_.confluence.riser.mass_kg * g, 0, 0);
+      any_rigid_riser_ = params_.confluence.riser.law == models::RiserLaw::kRigid;
       geometry_.attachment_offset_B[L::kConfluenceBody] = params_.confluence.r_J1_O1_B1_m;
     }
     for (int i = 0; i < L::kCanopies; ++i) {
@@ -80,6 +81,7 @@ PrpsModel::PrpsModel(const PrpsParams& params)
       const std::optional<models::CanopyModel>& canopy = legs_[i].canopy;
       const double m3 = canopy ? canopy->parachute_mass_kg() : leg.parachute.mass_kg;
       weight_N_[L::riser_body(i)] = Vec3(-leg.riser.mass_kg * g, 0, 0);
+      any_rigid_riser_ = any_rigid_riser_ || leg.riser.law == models::RiserLaw::kRigid;
       weight_N_[L::canopy_body(i)] = Vec3(-m3 * g, 0, 0);
       if constexpr (!L::kConfluence) {
         geometry_.attachment_offset_B[L::riser_body(i)] = leg.r_J1_O1_B1_m;

@@ -140,6 +140,10 @@ class PrpsModel {
   /// evaluation). Entries past the layout's body count are unused.
   const multibody::ChainGeometry<kMaxBodies>& geometry() const { return geometry_; }
 
+  /// Whether any riser of the layout (the confluence riser included) is rigid: the equations
+  /// then hold those lengths by a constraint (MODEL.md 4, switch).
+  bool any_rigid_riser() const { return any_rigid_riser_; }
+
   /// Gravity on body k's own mass (Eq. 26; the apparent mass is not weighed, MODEL.md 3), N.
   const Vec3& weight_N(int k) const { return weight_N_[k]; }
 
@@ -158,6 +162,7 @@ class PrpsModel {
   // read back as packets right after (a store-forwarding stall each).
   std::array<Vec3, kMaxBodies> weight_N_{};
   multibody::ChainGeometry<kMaxBodies> geometry_;
+  bool any_rigid_riser_ = false;
   models::Atmosphere atmosphere_;
   std::optional<models::DensityTable> density_table_;
   models::WindProfile wind_;
