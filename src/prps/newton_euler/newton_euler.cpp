@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 
 #include "prps/math/rotations.hpp"
+#include "prps/newton_euler/newton_euler_terms.hpp"
 
 namespace prps::newton_euler {
 
@@ -16,83 +17,14 @@ using system::kRiser;
 
 namespace {
 
-// An acceleration that is affine in udot: acc = J udot + c (c holds every velocity-only term).
-struct Affine {
-  Mat<3, kNu> J = Mat<3, kNu>::Zero();
-  Vec3 c = Vec3::Zero();
-};
-
-// Angular-velocity map of a joint, w_rel_C = G qdot (child frame), and dG/dt qdot.
-struct JointRates {
-  Mat3 G = Mat3::Zero();
-  Vec3 Gdot_qdot = Vec3::Zero();
-};
-
-// Universal joint B1 -> B2, Ry(theta) Rz(psi) (Eq. 5): w_rel = theta_dot Y_B1 + psi_dot Z_B2, with
-// Y_B1 = Rz(psi)^T e_y = (sin psi, cos psi, 0) in B2 (Eq. 10, Phi_2); its rate differentiated
-// directly (Eq. 14b).
-JointRates universal_joint(double psi, double theta_dot, double psi_dot) {
-  const double s = std::sin(psi), c = std::cos(psi);
-  JointRates j;
-  j.G << s, 0, 0, c, 0, 0, 0, 1, 0;
-  j.Gdot_qdot = theta_dot * psi_dot * Vec3(c, -s, 0.0);
-  return j;
-}
-
-// Spherical joint B2 -> B3, Ry(theta) Rx(phi) Rz(psi) (Eq. 6): columns Y_B2, the intermediate X
-// and Z_B3 in B3 (Eq. 10, Phi_3), and their time derivatives (Eq. 14d) by the chain rule.
-JointRates spherical_joint(double phi, double psi, const Vec3& rates) {
-  const double sf = std::sin(phi), cf = std::cos(phi), sp = std::sin(psi), cp = std::cos(psi);
-  const double theta_dot = rates[0], phi_dot = rates[1], psi_dot = rates[2];
-  JointRates j;
-  j.G << sp * cf, cp, 0, cp * cf, -sp, 0, -sf, 0, 1;
-  const Vec3 dcol0(cp * psi_dot * cf - sp * sf * phi_dot, -sp * psi_dot * cf - cp * sf * phi_dot,
-                   -cf * phi_dot);
-  const Vec3 dcol1(-sp * psi_dot, -cp * psi_dot, 0.0);
-  j.Gdot_qdot = theta_dot * dcol0 + phi_dot * dcol1;
-  return j;
-}
-
-// Angular acceleration of a child body through its joint, child frame:
-// alpha_C = C_C_P alpha_P + G qddot + Gdot qdot + (C_C_P w_P) x (G qdot)
-// (the relative angular velocity differentiated in N: its rate in C plus w_C x w_rel = w_P x
-// w_rel).
-Affine child_angular_acceleration(const Affine& alpha_P, const Mat3& C_C_P, const Vec3& w_P_P,
-                                  const JointRates& joint, const Vec3& w_rel_C, int first_rate,
-                                  int n_rates) {
-  Affine a;
-  a.J.noalias() = C_C_P * alpha_P.J;
-  a.J.middleCols(first_rate, n_rates) += joint.G.leftCols(n_rates);
-  a.c = C_C_P * alpha_P.c + joint.Gdot_qdot + (C_C_P * w_P_P).cross(w_rel_C);
-  return a;
-}
-
-// Acceleration of a point P = O + rho (rho fixed in the body, or sliding along it at rho_dot_N):
-// a_P = a_O + alpha x rho + w x (w x rho) + 2 w x rho_dot + rho_ddot, alpha given in the body
-// frame. The sliding part (rho_ddot) is added by the caller as the Lddot column.
-Affine point_acceleration(const Affine& a_O_N, const Affine& alpha_B, const Mat3& C_N_B,
-                          const Vec3& w_N, const Vec3& rho_N, const Vec3& rho_dot_N) {
-  Affine a;
-  const Mat3 rho_x_C = math::skew(rho_N) * C_N_B;
-  a.J.noalias() = a_O_N.J - rho_x_C * alpha_B.J;
-  a.c = a_O_N.c - rho_x_C * alpha_B.c + w_N.cross(w_N.cross(rho_N)) + 2.0 * w_N.cross(rho_dot_N);
-  return a;
-}
-
-// Writes one body's Newton (rows r..r+2, N) and Euler (rows r+3..r+5, body frame) equations with
-// the accelerations substituted; the joint-reaction columns are filled by the caller.
-void body_equations(const multibody::BodyInertia& in, const multibody::BodyLoad& load,
-                    const multibody::BodyKinematics<kNu>& kin, const Affine& a_cg_N,
-                    const Affine& alpha_B, int r, Mat<kNz, kNz>& A, Vec<kNz>& b) {
-  const Vec3& w = kin.w_NB_B;
-  A.block<3, kNu>(r, 0) = in.mass_kg * a_cg_N.J;
-  b.segment<3>(r) = load.force_N -
-                    in.mass_rate_kg_per_s * (kin.cg.v_N - in.mass_rate_reference_velocity_N) -
-                    in.mass_kg * a_cg_N.c;
-  A.block<3, kNu>(r + 3, 0).noalias() = in.inertia_B * alpha_B.J;
-  b.segment<3>(r + 3) =
-      load.moment_B - in.inertia_rate_B * w - w.cross(in.inertia_B * w) - in.inertia_B * alpha_B.c;
-}
+// The shared pieces (newton_euler_terms.hpp) at the paper's 12 speeds.
+using Affine = detail::Affine<kNu>;
+using detail::body_equations;
+using detail::child_angular_acceleration;
+using detail::JointRates;
+using detail::point_acceleration;
+using detail::spherical_joint;
+using detail::universal_joint;
 
 }  // namespace
 
@@ -161,9 +93,9 @@ void solve_prepared(const system::PrpsModel& model, const system::QVec& q, const
   Mat<kNz, kNz>& A = ws.A;
   Vec<kNz>& b = ws.b;
   A.setZero();
-  body_equations(p.inertia[kPayload], p.loads[kPayload], k1, a_NO1_N, alpha_B1, 0, A, b);
-  body_equations(p.inertia[kRiser], p.loads[kRiser], k2, a_NO2_N, alpha_B2, 6, A, b);
-  body_equations(p.inertia[kParachute], p.loads[kParachute], k3, a_NO3_N, alpha_B3, 12, A, b);
+  body_equations<kNu>(p.inertia[kPayload], p.loads[kPayload], k1, a_NO1_N, alpha_B1, 0, A, b);
+  body_equations<kNu>(p.inertia[kRiser], p.loads[kRiser], k2, a_NO2_N, alpha_B2, 6, A, b);
+  body_equations<kNu>(p.inertia[kParachute], p.loads[kParachute], k3, a_NO3_N, alpha_B3, 12, A, b);
 
   // Joint reactions, moved to the left side. J1: the riser gets F_J1 and mu n, the payload the
   // opposite; J2: the parachute gets F_J2, the riser the opposite. Moments about each CG.
