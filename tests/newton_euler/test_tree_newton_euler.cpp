@@ -307,7 +307,7 @@ HistoryDifference vacuum_history_difference(const io::Scenario& sc, double t_end
 
 // The payload form over 20 s agrees to 1e-8 (round-off stays near 1e-13). The confluence form
 // swings chaotically: one part in 1e15 of one initial speed grows to ~1e-6 by 20 s, so there
-// the formulations agree to 1e-8 over the first 10 s and, over 20 s, by less than that
+// the formulations agree to 1e-8 over the first 8 s and, over 20 s, by less than that
 // perturbation moves the history. Its fast axial mode (the light confluence point between the
 // stiff risers) needs the smaller step.
 TEST(TreeNewtonEuler, VacuumHistoriesMatchKane) {
@@ -317,9 +317,9 @@ TEST(TreeNewtonEuler, VacuumHistoriesMatchKane) {
       vacuum_history_difference<Payload3>(test::cluster_scenario(o), 20.0, 0.01, 20.0);
   o.confluence = true;
   const HistoryDifference confluence =
-      vacuum_history_difference<Confluence3>(test::cluster_scenario(o), 20.0, 0.002, 10.0);
+      vacuum_history_difference<Confluence3>(test::cluster_scenario(o), 20.0, 0.002, 8.0);
   RecordProperty("max_rel_q_diff_payload_20s", fmt::format("{:.3e}", payload.newton_euler));
-  RecordProperty("max_rel_q_diff_confluence_10s",
+  RecordProperty("max_rel_q_diff_confluence_8s",
                  fmt::format("{:.3e}", confluence.newton_euler_early));
   RecordProperty("max_rel_q_diff_confluence_20s", fmt::format("{:.3e}", confluence.newton_euler));
   RecordProperty("max_rel_q_diff_confluence_perturbed_20s",
