@@ -26,6 +26,23 @@ struct ClusterOptions {
   std::string extra;  // appended TOML
 };
 
+/// The fixtures' main riser of the confluence form (50 kg, 10 m, 2e6 N/m), attached on the
+/// payload's X axis at attachment_x_m.
+inline std::string confluence_riser_toml(double attachment_x_m, double damping_N_s_per_m,
+                                         const char* law) {
+  return fmt::format(R"(
+[confluence]
+attachment_m = [{:.3f}, 0.0, 0.0]
+[confluence.riser]
+mass_kg = 50.0
+unstretched_length_m = 10.0
+stiffness_N_per_m = 2e6
+damping_N_s_per_m = {}
+law = "{}"
+)",
+                     attachment_x_m, damping_N_s_per_m, law);
+}
+
 /// A cluster scenario: legs spread evenly around the payload's X axis at 1.5 m from it (payload
 /// form) or from the end of a 10 m main riser (confluence form), each leg tilted outward by its
 /// initial riser angles.
@@ -75,20 +92,12 @@ stop_at_ground = false
       o.symmetric ? 0.0 : -1.0, o.symmetric ? 0.0 : 1.5, o.end_time_s);
   const double damping = o.damping ? 1.3e5 : 0.0;
   if (o.confluence) {
-    s += fmt::format(R"(
-[confluence]
-attachment_m = [25.0, 0.0, 0.0]
-[confluence.riser]
-mass_kg = 50.0
-unstretched_length_m = 10.0
-stiffness_N_per_m = 2e6
-damping_N_s_per_m = {}
-law = "linear_two_way"
-[confluence.initial]
+    s += confluence_riser_toml(25.0, damping, "linear_two_way") +
+         fmt::format(R"([confluence.initial]
 L_riser_m = 10.03
 theta_riser_deg = {}
 )",
-                     damping, o.symmetric ? 0.0 : 2.0);
+                     o.symmetric ? 0.0 : 2.0);
   }
   for (int i = 0; i < o.canopies; ++i) {
     const double phase = 2.0 * 3.14159265358979323846 * i / o.canopies;

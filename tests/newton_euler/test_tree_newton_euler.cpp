@@ -58,16 +58,7 @@ io::Scenario three_mains_confluence() {
   s = std::regex_replace(s, std::regex("attachment = \"payload\""), "attachment = \"confluence\"");
   s = std::regex_replace(s, std::regex("\nattachment_m = [^\n]*"), "");
   s = std::regex_replace(s, std::regex("\\[canopy\\.deployment\\][^\\[]*"), "");
-  s += R"(
-[confluence]
-attachment_m = [24.0, 0.0, 0.0]
-[confluence.riser]
-mass_kg = 50.0
-unstretched_length_m = 10.0
-stiffness_N_per_m = 2e6
-damping_N_s_per_m = 5e4
-law = "tension_only"
-)";
+  s += test::confluence_riser_toml(24.0, 5e4, "tension_only");
   return io::scenario_from_toml(s, "<three mains, confluence>");
 }
 
