@@ -62,9 +62,18 @@ void add_sliding_column(const PointSpec& spec, const Mat3& C_N_frame, detail::Af
       spec.extension_scale * C_N_frame.col(static_cast<int>(spec.extension_axis));
 }
 
+// The equations: six per body and one per riser (the bodies whose CG slides with a length).
+template <class L>
+constexpr int tree_equations() {
+  int n = 6 * L::kNb;
+  for (int k = 1; k < L::kNb; ++k) n += L::kTopology.bodies[k].cg.extension_index >= 0 ? 1 : 0;
+  return n;
+}
+
 template <class L>
 struct TreeSolve {
   static constexpr int NU = L::kNu, NB = L::kNb, NZ = tree_unknowns<L>();
+  static_assert(tree_equations<L>() == NZ, "as many equations as unknowns");
   static_assert(has_known_joints<L>(),
                 "the tree Newton-Euler knows the free, Y-Z and Y-X-Z joints");
   static constexpr std::array<BodySpec, NB> kBodies = L::kTopology.bodies;
@@ -236,7 +245,9 @@ void tree_derivatives(const system::PrpsModel& model, double t, const Vec<L::kNy
   dydt.template tail<L::kNu>() = ws.udot;
 }
 
-// Every cluster layout (cluster_layout.hpp: 1 to kMaxCanopies canopies, both forms).
+// Every cluster layout (cluster_layout.hpp: 1 to kMaxCanopies canopies, both forms); the list
+// below is written out, so it must grow with kMaxCanopies.
+static_assert(system::kMaxCanopies == 4, "instantiate the tree Newton-Euler for every layout");
 #define PRPS_TREE_NEWTON_EULER(N, FORM)                                                      \
   template void evaluate_tree<system::ClusterLayout<N, system::AttachmentForm::FORM>>(       \
       const system::PrpsModel&, double,                                                      \
