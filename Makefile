@@ -55,7 +55,7 @@ build: configure
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.
 STUDIES := e2e_fixed_geometry srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
-  srb_riser_mass srb_no_apparent_mass
+  srb_riser_mass srb_no_apparent_mass srb_canopy_pitch_damping
 CLUSTERS := srb_three_mains srb_two_mains orion_like_mains orion_like_one_main_out
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
@@ -66,6 +66,9 @@ run: build
 	for s in $(CLUSTERS); do $(BUILD_DIR)/prps run scenarios/$$s.toml -o $(RESULTS)/clusters/$$s && \
 	  $(PYTHON) tools/plot_cluster.py $(RESULTS)/clusters/$$s && \
 	  $(BUILD_DIR)/prps report $(RESULTS)/clusters/$$s || exit 1; done
+	@# The Orion-like one-out campaign (issue 12): its first 500 runs (the file holds 10 000).
+	$(BUILD_DIR)/prps mc scenarios/campaigns/orion_like_one_main_out_dispersion.toml --runs 500 \
+	  -o $(RESULTS)/mc_orion_one_out
 	for s in $(STUDIES); do $(BUILD_DIR)/prps run scenarios/studies/$$s.toml -o $(RESULTS)/studies/$$s || exit 1; done
 	$(PYTHON) tools/plot.py $(RESULTS) --e2e $(RESULTS) --srb $(RESULTS)/srb_validation \
 	  --fixed-geometry $(RESULTS)/studies/e2e_fixed_geometry \
@@ -73,7 +76,9 @@ run: build
 	    K=1e7=$(RESULTS)/srb_validation K=1e8=$(RESULTS)/studies/srb_riser_K1e8 \
 	    rigid=$(RESULTS)/studies/srb_riser_rigid \
 	  --mass baseline=$(RESULTS)/srb_validation "riser mass=$(RESULTS)/studies/srb_riser_mass" \
-	    "no apparent mass=$(RESULTS)/studies/srb_no_apparent_mass"
+	    "no apparent mass=$(RESULTS)/studies/srb_no_apparent_mass" \
+  --pitch-damping "C_mq = 0 (paper)=$(RESULTS)/srb_validation" \
+    "C_mq = -0.3=$(RESULTS)/studies/srb_canopy_pitch_damping"
 
 # Build, then run the whole test suite (unit, property, regression and the benchmark smoke test).
 test: build

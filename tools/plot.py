@@ -3,6 +3,7 @@
 
 Usage: /usr/bin/python3 tools/plot.py OUT_DIR [--e2e DIR] [--srb DIR] [--fixed-geometry DIR]
            [--riser LABEL=DIR ...] [--mass LABEL=DIR ...]
+           [--pitch-damping LABEL=DIR ...]
 Each figure is drawn when the runs it needs are given; PNGs go to OUT_DIR.
 """
 import argparse
@@ -145,6 +146,14 @@ def fig09_12(h, out):
     save(fig, out, "fig12_angles.png")
 
 
+def pitch_damping(runs, out):
+    """Canopy pitch damping study (CLUSTERS.md 7): the parachute's rocking relative to its riser."""
+    two_panel_comparison(
+        runs, (lambda h: [p - r for p, r in zip(h["theta_par_deg"], h["theta_riser_deg"])],
+               "parachute pitch rel. riser [deg]"), ("theta_pay_deg", "payload pitch [deg]"),
+        "SRB case: canopy pitch damping C_mq", out, "study_canopy_pitch_damping.png")
+
+
 def labelled(items):
     return [(s.rsplit("=", 1)[0], read(s.rsplit("=", 1)[1])) for s in items]
 
@@ -157,6 +166,8 @@ def main():
     ap.add_argument("--fixed-geometry", help="fixed-geometry end-to-end run (Figs. 4-5)")
     ap.add_argument("--riser", nargs="*", default=[], help="LABEL=DIR runs (Figs. 6-7)")
     ap.add_argument("--mass", nargs="*", default=[], help="LABEL=DIR runs (Fig. 8)")
+    ap.add_argument("--pitch-damping", nargs="*", default=[],
+                    help="LABEL=DIR runs (canopy pitch-damping study, CLUSTERS.md 7)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     e2e = read(a.e2e) if a.e2e else None
@@ -168,6 +179,8 @@ def main():
         fig06_07(labelled(a.riser), a.out)
     if a.mass:
         fig08(labelled(a.mass), a.out)
+    if a.pitch_damping:
+        pitch_damping(labelled(a.pitch_damping), a.out)
     if e2e:
         fig09_12(e2e, a.out)
 

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Plots of a Monte Carlo campaign folder (prps mc): the landing footprint with its 1-, 2- and
-3-sigma ellipses (footprint.png) and histograms of the load outcomes (loads.png).
+3-sigma ellipses (footprint.png), histograms of the load outcomes (loads.png) and, for a cluster,
+of the rate of descent at standard sea level against the 33 ft/s requirement, the cluster load
+factor and the opening-load factor (cluster.png).
 
 Usage: /usr/bin/python3 tools/plot_mc.py DIR   (reads DIR/runs.csv, writes DIR/*.png)
 
@@ -98,6 +100,37 @@ def loads(rows, out):
     plt.close(fig)
 
 
+ROD_SL_LIMIT = 10.06  # m/s (33 ft/s): the Orion requirement on two mains (CLUSTERS.md 6b)
+
+
+def cluster(rows, out):
+    """Cluster outcomes; returns False (nothing drawn) for a one-canopy campaign."""
+    ok = [r for r in rows if r.get("status") in SUCCESS]
+    factors = finite([float(r["cluster_load_factor"]) for r in ok if "cluster_load_factor" in r])
+    if not factors or all(f == 1.0 for f in factors):
+        return False
+    panels = [("touchdown_rod_sl_m_per_s", "rate of descent at standard sea level [m/s]"),
+              ("cluster_load_factor", "cluster load factor N max(peak T_i) / peak sum T"),
+              ("max_opening_load_factor", "opening-load factor C_k (largest canopy)")]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for ax, (col, label) in zip(axes, panels):
+        values = finite([float(r[col]) for r in ok if col in r])
+        if values:
+            ax.hist(values, bins=max(10, min(50, len(values) // 10)), color="tab:blue", alpha=0.8)
+        if col == "touchdown_rod_sl_m_per_s":
+            ax.axvline(ROD_SL_LIMIT, color="tab:red", label="33 ft/s requirement")
+            over = sum(v > ROD_SL_LIMIT for v in values)
+            ax.set_title(f"{over} of {len(values)} runs above the requirement", fontsize=10)
+            ax.legend(fontsize=8)
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return True
+
+
 def main(argv):
     if len(argv) != 2:
         sys.exit(__doc__)
@@ -105,7 +138,8 @@ def main(argv):
     rows = read_runs(os.path.join(folder, "runs.csv"))
     footprint(rows, os.path.join(folder, "footprint.png"))
     loads(rows, os.path.join(folder, "loads.png"))
-    print(f"wrote {folder}/footprint.png and {folder}/loads.png")
+    extra = " and cluster.png" if cluster(rows, os.path.join(folder, "cluster.png")) else ""
+    print(f"wrote {folder}/footprint.png, {folder}/loads.png{extra}")
 
 
 if __name__ == "__main__":

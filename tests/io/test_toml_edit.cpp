@@ -63,5 +63,33 @@ TEST(TomlEdit, AKeyOfACanopyThatDoesNotExistNamesTheCanopies) {
   EXPECT_THROW(apply_edit(doc, "canopy.riser", number(1.0), "campaign.toml"), ScenarioError);
 }
 
+// A canopy's inflation stages (inline tables without names) by their 0-based index, as the
+// events name them (stage1_start): the Monte Carlo dispersions of reef-cutter times.
+TEST(TomlEdit, InflationStagesAreAddressedByIndex) {
+  toml::table doc = parse_toml_text(R"(
+[[canopy]]
+name = "main1"
+[canopy.inflation]
+stages = [{ratio = 0.06, fill_time_s = 1.0}, {ratio = 0.2, start_s = 10.0, fill_time_s = 1.5}]
+)",
+                                    "<doc>");
+  const std::string key = "canopy.main1.inflation.stages.1.start_s";
+  ASSERT_NE(find_key_path(doc, key), nullptr);
+  EXPECT_EQ(find_key_path(doc, key)->value<double>(), 10.0);
+  apply_edit(doc, key, number(10.4), "<doc>");
+  EXPECT_EQ(find_key_path(doc, key)->value<double>(), 10.4);
+  EXPECT_EQ(find_key_path(doc, "canopy.main1.inflation.stages.0.ratio")->value<double>(), 0.06);
+  std::vector<std::string> paths;
+  collect_key_paths(doc, "", paths);
+  EXPECT_NE(std::find(paths.begin(), paths.end(), key), paths.end());
+  EXPECT_EQ(find_key_path(doc, "canopy.main1.inflation.stages.2.ratio"), nullptr);
+  try {
+    apply_edit(doc, "canopy.main1.inflation.stages.7.start_s", number(1.0), "campaign.toml");
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("(there are: 0, 1)"));
+  }
+}
+
 }  // namespace
 }  // namespace prps::io

@@ -4,12 +4,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -45,6 +48,15 @@ Campaign campaign_with(const std::string& dispersions, long runs = 8) {
       fmt::format("[campaign]\nscenario = \"short_descent.toml\"\nruns = {}\nmaster_seed = 7\n{}",
                   runs, dispersions);
   return campaign_from_toml(text, "inline.toml", kData);
+}
+
+std::string error_of_text(const std::string& text) {
+  try {
+    (void)campaign_from_toml(text, "inline.toml", kData);
+  } catch (const io::ScenarioError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 std::string error_of(const std::string& dispersions) {
@@ -164,6 +176,37 @@ TEST(McCampaign, OutputsAreByteIdenticalWhateverTheThreadCount) {
     }
     fs::remove_all(o.out_dir);
   }
+}
+
+// [campaign] output_interval_s replaces every run's row interval (the replayed history has it
+// too); the peaks are taken at every step, so they barely move; one canopy has k_N = 1.
+TEST(McCampaign, OutputIntervalOverrideAndClusterOutcomes) {
+  const auto with_interval = [](const std::string& line) {
+    const std::string text = fmt::format(
+        "[campaign]\nscenario = \"short_descent.toml\"\nruns = 1\nmaster_seed = 7\n{}", line);
+    return campaign_from_toml(text, "inline.toml", kData);
+  };
+  sim::RunResult fine, coarse;
+  const RunRecord a = run_one(with_interval(""), 0, &fine);
+  const RunRecord b = run_one(with_interval("output_interval_s = 0.5"), 0, &coarse);
+  ASSERT_TRUE(is_success(a.status)) << a.message;
+  ASSERT_TRUE(is_success(b.status)) << b.message;
+  ASSERT_GT(coarse.history.rows(), 2u);
+  const std::size_t t = coarse.history.index("t");
+  EXPECT_NEAR(coarse.history.at(1, t) - coarse.history.at(0, t), 0.5, 1e-12);
+  EXPECT_LT(coarse.history.rows() * 5, fine.history.rows());
+  const auto outcome = [](const RunRecord& r, std::string_view name) {
+    const auto it = std::find(kOutcomeNames.begin(), kOutcomeNames.end(), name);
+    return r.outcomes[static_cast<std::size_t>(it - kOutcomeNames.begin())];
+  };
+  for (const char* name : {"peak_riser_tension_N", "touchdown_rod_sl_m_per_s"}) {
+    EXPECT_NEAR(outcome(b, name), outcome(a, name), 1e-3 * std::abs(outcome(a, name))) << name;
+  }
+  EXPECT_EQ(outcome(a, "cluster_load_factor"), 1.0);
+  EXPECT_GT(outcome(a, "touchdown_rod_sl_m_per_s"), 0.0);
+  EXPECT_THAT(error_of_text("[campaign]\nscenario = \"short_descent.toml\"\nruns = 1\n"
+                            "master_seed = 7\noutput_interval_s = -1\n"),
+              ::testing::HasSubstr("output_interval_s"));
 }
 
 TEST(McCampaign, ReplayedRunEqualsItsCampaignRow) {

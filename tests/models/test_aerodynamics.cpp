@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "prps/math/rotations.hpp"
@@ -163,6 +164,30 @@ TEST(Aerodynamics, ForceFactorAndDynamicPressureRatioScaleLoads) {
   EXPECT_EQ(aero_loads(p, {v, 1.0, 0.0, 1.0}).force_B_N.norm(), 0.0);
 }
 
+// CLUSTERS.md 7: M_q = f Q S L C_mq (L / 2V) w_perp, a couple against the rate normal to x that
+// leaves the force, and the roll rate about x, untouched.
+TEST(Aerodynamics, PitchDampingOpposesTheNormalRate) {
+  AeroParams p = linear_body();
+  const Vec3 v = velocity(40.0, 0.2, 0.7);
+  const Vec3 w(3.0, -0.4, 0.25);  // roll 3 rad/s about x must give no damping couple
+  AeroInput in{v, 1.1, 0.6, 0.9};
+  in.w_B_rad_per_s = w;
+  const AeroLoads undamped = aero_loads(p, in);
+  p.pitch_damping_cmq = -0.3;
+  const AeroLoads damped = aero_loads(p, in);
+  EXPECT_EQ(damped.force_B_N, undamped.force_B_N);
+  const double q = 0.9 * 0.5 * 1.1 * v.squaredNorm();
+  const double l = p.ref_length_m;
+  const Vec3 expected =
+      0.6 * q * p.ref_area_m2 * l * (-0.3) * (l / (2.0 * v.norm())) * Vec3(0.0, w.y(), w.z());
+  EXPECT_LT((damped.moment_ref_B_Nm - undamped.moment_ref_B_Nm - expected).norm(),
+            1e-12 * expected.norm());
+  EXPECT_LT((damped.moment_ref_B_Nm - undamped.moment_ref_B_Nm).dot(w), 0.0);  // dissipative
+  // Still air: the couple vanishes with the airspeed (no division by V).
+  in.v_air_B_m_per_s.setZero();
+  EXPECT_EQ(aero_loads(p, in).moment_ref_B_Nm.norm(), 0.0);
+}
+
 TEST(Aerodynamics, ValidatesParameters) {
   EXPECT_NO_THROW(prps::models::validate(prps::models::srb_aero_params()));
   AeroParams p = prps::models::srb_aero_params();
@@ -176,6 +201,9 @@ TEST(Aerodynamics, ValidatesParameters) {
   EXPECT_THROW(prps::models::validate(p), std::invalid_argument);
   p = prps::models::srb_aero_params();
   p.coefficients.normal.p[2] = std::nan("");
+  EXPECT_THROW(prps::models::validate(p), std::invalid_argument);
+  p = prps::models::srb_aero_params();
+  p.pitch_damping_cmq = std::numeric_limits<double>::infinity();
   EXPECT_THROW(prps::models::validate(p), std::invalid_argument);
   const AeroPolynomial poly{{1.0, 2.0, 3.0, 4.0, 5.0}};
   EXPECT_NEAR(poly(2.0), 1.0 + 4.0 + 12.0 + 32.0 + 80.0, 1e-13);

@@ -290,6 +290,51 @@ TEST(ClusterContact, ContactConservesMomentum) {
   check_momentum<ClusterLayout<3, AttachmentForm::kPayload>>(sc);
 }
 
+// Riser twist (the canopy's rotation about its own axis relative to the payload, CLUSTERS.md 5)
+// and the pendulum angle, read from the first history row: a canopy turned by phi_par = 30 deg
+// about its axis on a straight riser is twisted by 30 deg; a pure swing (theta_par) is no twist,
+// a spread riser's Y-Z swing a second-order one;
+// the payload hanging straight under canopies spread symmetrically has no pendulum angle.
+TEST(ClusterOutputs, RiserTwistAndPendulumAngle) {
+  using L = ClusterLayout<3, AttachmentForm::kPayload>;
+  ClusterOptions o;
+  o.canopies = 3;
+  o.symmetric = true;
+  o.end_time_s = 0.01;
+  io::Scenario sc = cluster_scenario(o);
+  sc.q0[L::riser_rotation(0)] = 0.0;
+  sc.q0[L::riser_rotation(0) + 1] = 0.0;
+  sc.q0[L::canopy_rotation(0)] = 0.0;
+  sc.q0[L::canopy_rotation(0) + 1] = 30.0 * kDegToRad;  // phi_par: about X_B3
+  sc.q0[L::canopy_rotation(0) + 2] = 0.0;
+  sc.q0[L::riser_rotation(1)] = 0.0;
+  sc.q0[L::riser_rotation(1) + 1] = 0.0;
+  sc.q0[L::canopy_rotation(1)] = 20.0 * kDegToRad;  // theta_par: a swing, no twist
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  const auto& h = r.history;
+  const auto twist = [&](int leg) {
+    return h.at(0, h.index("riser_twist" + canopy_suffix(model, leg)));
+  };
+  EXPECT_NEAR(twist(0), 30.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(twist(1), 0.0, 1e-12);
+  // Leg 3 keeps its spread riser: a Y-Z swing of the riser twists by its second order only.
+  EXPECT_LT(std::abs(twist(2)), 1.0 * kDegToRad);
+  // Pendulum: the line from the payload CG to the canopy CGs' centroid against the vertical,
+  // from the position columns.
+  const auto at = [&](const std::string& name) { return h.at(0, h.index(name)); };
+  Vec3 line = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    for (int a = 0; a < 3; ++a) {
+      line[a] += at(fmt::format("r_NO3{}_N_{}", canopy_suffix(model, i), "xyz"[a])) / 3.0;
+    }
+  }
+  line -= Vec3(at("r_NO1_N_x"), at("r_NO1_N_y"), at("r_NO1_N_z"));
+  EXPECT_NEAR(at("pendulum"), std::acos(line.x() / line.norm()), 1e-12);
+  EXPECT_GT(at("pendulum"), 1.0 * kDegToRad);  // two legs straight, one spread: off the vertical
+}
+
 TEST(ClusterContact, OverlappingCanopiesAtTheStartAreRejected) {
   ClusterOptions o;
   o.canopies = 2;

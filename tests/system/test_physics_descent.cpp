@@ -2,6 +2,7 @@
 // a closed parachute, and regression of the two paper cases' summary values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -117,6 +118,37 @@ void expect_goldens(const std::string& case_name, const std::vector<Golden>& row
 }
 
 // A shipped scenario run as it stands.
+// Half the range of the parachute's pitch relative to its riser over [t0, t1) [deg].
+double rocking_half_range_deg(const sim::TimeHistory& h, double t0, double t1) {
+  const std::size_t it = h.index("t"), ip = h.index("theta_par"), ir = h.index("theta_riser");
+  double lo = 1e9, hi = -1e9;
+  for (std::size_t i = 0; i < h.rows(); ++i) {
+    if (h.at(i, it) < t0 || h.at(i, it) >= t1) continue;
+    const double rel = (h.at(i, ip) - h.at(i, ir)) * kRadToDeg;  // history angles are in rad
+    lo = std::min(lo, rel);
+    hi = std::max(hi, rel);
+  }
+  return 0.5 * (hi - lo);
+}
+
+// CLUSTERS.md 7: the paper's SRB canopy rocks relative to its riser without decay (measured
+// half-range 18.0 deg over 20-30 s); the pitch-damping study (C_mq = -0.3) brings it to 2.1 deg
+// while the payload's swing barely changes (it is the riser-payload pendulum, not the canopy).
+TEST(PhysicsDescent, CanopyPitchDampingDampsTheRocking) {
+  const auto rocking = [](const std::string& path) {
+    io::Scenario sc = io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + path);
+    sc.run.end_time_s = 30.0;
+    const PrpsModel model(sc.params);
+    const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    EXPECT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+    return rocking_half_range_deg(r.history, 20.0, 30.0);
+  };
+  const double paper = rocking("srb_validation.toml");
+  const double damped = rocking("studies/srb_canopy_pitch_damping.toml");
+  EXPECT_GT(paper, 10.0);
+  EXPECT_LT(damped, 0.2 * paper);
+}
+
 sim::RunResult run_scenario(const std::string& name) {
   const io::Scenario sc = scenario(name);
   const PrpsModel model(sc.params);

@@ -70,7 +70,10 @@ int replay_one(const mc::Campaign& c, long index, const std::string& out_dir) {
 }  // namespace
 
 int mc_command(const McArgs& args, const ProcessGroup& group, const char* argv0) {
-  const mc::Campaign c = mc::load_campaign(args.campaign);
+  mc::Campaign c = mc::load_campaign(args.campaign);
+  // Run i's sample depends on the master seed and i only, so fewer runs are the first runs of
+  // the full campaign (a quick look at a 10 000-run file).
+  if (args.runs) c.runs = *args.runs;
   if (args.only) return group.rank == 0 ? replay_one(c, *args.only, args.out_dir) : 0;
 
   mc::CampaignRunOptions o;

@@ -13,6 +13,7 @@ struct McArgs {
   int threads = 0;  // 0: all cores (shared among the ranks of an MPI job)
   std::optional<long> only;
   std::optional<long> max_runs;
+  std::optional<long> runs;  // in place of the campaign file's `runs` (run i unchanged)
   bool resume = false;
   bool plot = true;
 };

@@ -1,6 +1,7 @@
 #include "prps/io/output_files.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,15 @@
 #include <unistd.h>
 
 namespace prps::io {
+
+namespace {
+
+// JSON has no NaN: a metric a run does not define is null.
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
@@ -161,18 +171,23 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
       {"max_payload_swing_deg", m.max_payload_swing_rad * kRadToDeg},
       {"max_parachute_swing_deg", m.max_parachute_swing_rad * kRadToDeg},
       {"max_abs_Lcm_rate_m_per_s", m.max_cg_distance_rate_m_per_s},
+      {"peak_total_riser_tension_N", m.peak_total_riser_tension_N},
+      {"t_peak_total_riser_tension_s", m.t_peak_total_riser_tension_s},
+      {"cluster_load_factor", m.peak_cluster_load_factor},
       {"alpha_limited_rows",
        {{"payload", m.alpha_limited_rows[0]},
         {"parachute", m.alpha_limited_rows[1]},
         {"of_rows", m.rows}}},
-      {"touchdown", landed ? nlohmann::json{{"velocity_N_m_per_s",
-                                             {m.final_velocity_N.x(), m.final_velocity_N.y(),
-                                              m.final_velocity_N.z()}},
-                                            {"vertical_speed_m_per_s", -m.final_velocity_N.x()},
-                                            {"speed_m_per_s", m.final_velocity_N.norm()},
-                                            {"east_m", m.final_east_m},
-                                            {"north_m", m.final_north_m}}
-                           : nlohmann::json(nullptr)},
+      {"touchdown",
+       landed ? nlohmann::json{{"velocity_N_m_per_s",
+                                {m.final_velocity_N.x(), m.final_velocity_N.y(),
+                                 m.final_velocity_N.z()}},
+                               {"vertical_speed_m_per_s", -m.final_velocity_N.x()},
+                               {"rate_of_descent_sl_m_per_s", m.final_rate_of_descent_sl_m_per_s},
+                               {"speed_m_per_s", m.final_velocity_N.norm()},
+                               {"east_m", m.final_east_m},
+                               {"north_m", m.final_north_m}}
+              : nlohmann::json(nullptr)},
       {"note", "peaks over every accepted integrator step and output row"}};
   if (scenario.params.attachment == system::AttachmentForm::kConfluence) {
     s["metrics"]["peak_confluence_tension_N"] = m.peak_confluence_tension_N;
@@ -189,16 +204,19 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   nlohmann::json canopies = nlohmann::json::array();
   for (std::size_t i = 0; i < n && i < m.canopies.size(); ++i) {
     const sim::CanopyMetrics& c = m.canopies[i];
-    canopies.push_back({{"name", c.name},
-                        {"suffix", one_canopy ? std::string() : "_" + c.name},
-                        {"peak_riser_tension_N", c.peak_riser_tension_N},
-                        {"t_peak_riser_tension_s", c.t_peak_riser_tension_s},
-                        {"peak_aero_force_N", c.peak_aero_force_N},
-                        {"t_peak_aero_force_s", c.t_peak_aero_force_s},
-                        {"max_swing_deg", c.max_swing_rad * kRadToDeg},
-                        {"max_abs_Lcm_rate_m_per_s", c.max_cg_distance_rate_m_per_s},
-                        {"alpha_limited_rows", c.alpha_limited_rows},
-                        {"event_times", event_times(static_cast<int>(i))}});
+    canopies.push_back(
+        {{"name", c.name},
+         {"suffix", one_canopy ? std::string() : "_" + c.name},
+         {"peak_riser_tension_N", c.peak_riser_tension_N},
+         {"t_peak_riser_tension_s", c.t_peak_riser_tension_s},
+         {"peak_aero_force_N", c.peak_aero_force_N},
+         {"t_peak_aero_force_s", c.t_peak_aero_force_s},
+         {"max_swing_deg", c.max_swing_rad * kRadToDeg},
+         {"max_abs_Lcm_rate_m_per_s", c.max_cg_distance_rate_m_per_s},
+         {"line_stretch_dynamic_pressure_Pa", finite_or_null(c.line_stretch_dynamic_pressure_Pa)},
+         {"opening_load_factor", finite_or_null(c.opening_load_factor)},
+         {"alpha_limited_rows", c.alpha_limited_rows},
+         {"event_times", event_times(static_cast<int>(i))}});
   }
   s["canopies"] = canopies;
   return s;

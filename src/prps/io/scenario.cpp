@@ -98,6 +98,8 @@ models::AeroParams read_aero(TableReader t, const models::AeroCoefficients& tabl
   a.zero_alpha_fade_rad =
       kDegToRad * t.number_or("zero_alpha_fade_deg", 0.0, "deg",
                               {0.0, a.alpha_limit_rad * kRadToDeg, true, false});
+  // CLUSTERS.md 7: a damping derivative; positive values would pump energy into the swing.
+  a.pitch_damping_cmq = t.number_or("pitch_damping_cmq", 0.0, "", Range::closed(-10.0, 0.0));
   t.finish();
   return a;
 }

@@ -8,24 +8,32 @@ namespace prps::io {
 
 namespace {
 
-// The element of an array of tables ([[canopy]] sections) whose `name` is `name`, or nullptr
-// (const or not, as the array).
+// The element of an array of tables named by `part`: its `name` ([[canopy]] sections), or, for
+// tables without names (the inline tables of a `stages` list), its 0-based index ("stages.1", as
+// the events name it: stage1_start). nullptr when none matches (const or not, as the array).
 template <class Array>
-auto* named_element(Array& arr, const std::string& name) {
+auto* named_element(Array& arr, const std::string& part) {
+  using Table = decltype(arr.front().as_table());
   for (auto& e : arr) {
     auto* t = e.as_table();
-    if (t && t->get("name") && t->get("name")->template value<std::string>() == name) return t;
+    if (t && t->get("name") && t->get("name")->template value<std::string>() == part) return t;
   }
-  return static_cast<decltype(arr.front().as_table())>(nullptr);
+  if (part.empty() || part.size() > 6 ||
+      part.find_first_not_of("0123456789") != std::string::npos) {
+    return static_cast<Table>(nullptr);
+  }
+  const std::size_t index = std::stoul(part);
+  if (index >= arr.size() || arr[index].as_table()->get("name")) return static_cast<Table>(nullptr);
+  return arr[index].as_table();
 }
 
 // "main1, main2": the names of an array of tables, for messages.
 std::string element_names(const toml::array& arr) {
   std::string out;
-  for (const toml::node& e : arr) {
-    const toml::table* t = e.as_table();
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const toml::table* t = arr[i].as_table();
     const auto name = t && t->get("name") ? t->get("name")->value<std::string>() : std::nullopt;
-    out += fmt::format("{}{}", out.empty() ? "" : ", ", name.value_or("?"));
+    out += fmt::format("{}{}", out.empty() ? "" : ", ", name.value_or(std::to_string(i)));
   }
   return out;
 }
@@ -42,8 +50,9 @@ toml::table* parent_table(toml::table& doc, const std::vector<std::string>& part
     if (next && next->is_array_of_tables()) {
       if (i + 2 >= parts.size()) {
         throw ScenarioError(fmt::format(
-            "{}: key path '{}': [[{}]] sections are addressed by name: '{}.<name>.<key>'", file,
-            walked, parts[i], walked));
+            "{}: key path '{}': [[{}]] sections are addressed by name (or, without names, by "
+            "0-based index): '{}.<name>.<key>'",
+            file, walked, parts[i], walked));
       }
       toml::table* element = named_element(*next->as_array(), parts[i + 1]);
       if (!element) {
@@ -94,7 +103,7 @@ const toml::node* find_key_path(const toml::table& doc, const std::string& path)
         path.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin);
     if (node->is_array_of_tables()) {
       // An element of [[name]] sections, by its name.
-      node = named_element(*node->as_array(), part);
+      node = named_element(*node->as_array(), part);  // by name, or by index without names
     } else {
       node = node->is_table() ? node->as_table()->get(part) : nullptr;
     }
@@ -123,12 +132,15 @@ void collect_key_paths(const toml::table& t, const std::string& prefix,
     if (node.is_table()) {
       collect_key_paths(*node.as_table(), path, out);
     } else if (node.is_array_of_tables()) {
-      // [[canopy]] sections by name: "canopy.main2.riser.mass_kg".
-      for (const toml::node& e : *node.as_array()) {
-        const toml::table& element = *e.as_table();
+      // [[canopy]] sections by name: "canopy.main2.riser.mass_kg"; tables without names (a
+      // `stages` list) by index: "canopy.main2.inflation.stages.1.start_s".
+      const toml::array& arr = *node.as_array();
+      for (std::size_t i = 0; i < arr.size(); ++i) {
+        const toml::table& element = *arr[i].as_table();
         const auto name =
             element.get("name") ? element.get("name")->value<std::string>() : std::nullopt;
-        if (name) collect_key_paths(element, fmt::format("{}.{}", path, *name), out);
+        collect_key_paths(element, fmt::format("{}.{}", path, name.value_or(std::to_string(i))),
+                          out);
       }
     } else {
       out.push_back(path);

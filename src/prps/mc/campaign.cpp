@@ -358,6 +358,7 @@ Campaign campaign_from_toml(std::string_view text, const std::string& name,
       r.optional_number("origin_latitude_deg", "deg", io::Range::closed(-90, 90));
   c.origin_longitude_deg =
       r.optional_number("origin_longitude_deg", "deg", io::Range::closed(-180, 180));
+  c.output_interval_s = r.optional_number("output_interval_s", "s", io::Range::positive());
   if (c.origin_latitude_deg.has_value() != c.origin_longitude_deg.has_value()) {
     r.fail(c.origin_latitude_deg ? "origin_longitude_deg" : "origin_latitude_deg",
            "origin_latitude_deg and origin_longitude_deg go together");

@@ -52,6 +52,11 @@ struct Campaign {
   std::vector<Dispersion> dispersions;
   std::vector<WindProfile> wind_profiles;  // empty: the scenario's own wind in every run
   std::optional<double> origin_latitude_deg, origin_longitude_deg;  // of the launch point
+  /// Output-row interval of every run in place of the scenario's: rows give only the final
+  /// state and the alpha-limited counts here (peaks and swings are taken at every step), and each
+  /// row costs an evaluation of the equations, so a long descent sampled at 0.01 s spends half
+  /// its time on rows nobody reads.
+  std::optional<double> output_interval_s;
 };
 
 /// Reads and validates a campaign file; throws io::ScenarioError with a located message.

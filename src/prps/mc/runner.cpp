@@ -17,6 +17,17 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The largest opening-load factor over the canopies (NaN when none has one).
+double max_opening_load_factor(const sim::RunMetrics& m) {
+  double best = kNaN;
+  for (const sim::CanopyMetrics& c : m.canopies) {
+    if (std::isfinite(c.opening_load_factor) && !(best >= c.opening_load_factor)) {
+      best = c.opening_load_factor;
+    }
+  }
+  return best;
+}
+
 // The outcomes of a finished simulation, in kOutcomeNames order.
 std::array<double, kNumOutcomes> outcomes_of(const sim::RunResult& r) {
   const sim::RunMetrics& m = r.metrics;
@@ -35,6 +46,9 @@ std::array<double, kNumOutcomes> outcomes_of(const sim::RunResult& r) {
           m.peak_payload_load_factor_g,
           kRadToDeg * m.max_payload_swing_rad,
           kRadToDeg * m.max_parachute_swing_rad,
+          m.final_rate_of_descent_sl_m_per_s,
+          m.peak_cluster_load_factor,
+          max_opening_load_factor(m),
           r.t_final_s,
           static_cast<double>(r.steps),
           static_cast<double>(r.rhs_evaluations),
@@ -113,6 +127,7 @@ RunRecord run_one(const Campaign& campaign, long index, sim::RunResult* result,
   try {
     io::Scenario sc = scenario_for_run(campaign, rec.sample);
     sc.run.record_history = result != nullptr;
+    if (campaign.output_interval_s) sc.run.output_interval_s = *campaign.output_interval_s;
     const system::PrpsModel model(sc.params);
     sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
     rec.status = sim::to_string(r.status);

@@ -75,6 +75,9 @@ void validate(const AeroParams& params) {
   require_finite(params.coefficients.axial, "axial");
   require_finite(params.coefficients.normal, "normal");
   require_finite(params.coefficients.pitch_moment, "pitch_moment");
+  if (!std::isfinite(params.pitch_damping_cmq)) {
+    throw std::invalid_argument("aerodynamics: pitch_damping_cmq must be finite");
+  }
 }
 
 AeroLoads aero_loads(const AeroParams& params, const AeroInput& input) {
@@ -105,6 +108,15 @@ AeroLoads aero_loads(const AeroParams& params, const AeroInput& input) {
   const double qs = input.force_factor * out.dynamic_pressure_Pa * params.ref_area_m2;
   out.force_B_N = qs * (out.c_axial * Vec3::UnitX() - out.c_normal * c);
   out.moment_ref_B_Nm = qs * params.ref_length_m * out.c_pitch_moment * Vec3::UnitX().cross(c);
+  if (params.pitch_damping_cmq != 0.0) {
+    // Q (L / 2V) = ½ρV L / 2: no division by the airspeed.
+    const double l = params.ref_length_m;
+    const Vec3& w = input.w_B_rad_per_s;
+    const Vec3 w_normal(0.0, w.y(), w.z());
+    out.moment_ref_B_Nm += input.force_factor * input.dynamic_pressure_ratio * 0.5 *
+                           input.density_kg_per_m3 * v.norm() * params.ref_area_m2 * l * l * 0.5 *
+                           params.pitch_damping_cmq * w_normal;
+  }
   return out;
 }
 

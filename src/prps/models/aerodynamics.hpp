@@ -5,6 +5,9 @@
 // With x the body X axis and v the air-relative velocity of the body in body axes:
 //   α_T = atan2(|v⊥|, −v·x), v⊥ = v − (v·x)x, c = v⊥/|v⊥| (c = +Z_B when |v⊥| = 0),
 //   Q = ½ρ|v|², F = f·Q·S·[C_A(α_T)·x − C_N(α_T)·c], M_ref = f·Q·S·L·C_PM(α_T)·(x × c).
+// Optional pitch damping (CLUSTERS.md section 7, not in the paper): a couple
+//   M_q = f·Q·S·L·C_mq·(L / 2|v|)·ω⊥,  ω⊥ = ω − (ω·x)x the body's rate normal to x,
+// computed as f·½ρ|v|·S·L²/2·C_mq·ω⊥, which is finite (and vanishes) as |v| → 0.
 // The body moves along −x in nominal flight (α_T = 0), so C_A > 0 is drag along +x, the normal
 // force opposes the cross-flow and C_PM < 0 turns x back towards −v (restoring).
 #include <array>
@@ -50,6 +53,9 @@ struct AeroParams {
   /// under a symmetric cluster) chatters about α = 0 at micro-second steps. 0 (default): the fits
   /// as printed (the paper's cases never sit at α = 0).
   double zero_alpha_fade_rad = 0.0;
+  /// Pitch-damping derivative C_mq (per unit L ω / 2V) of the couple M_q above. 0 (default): the
+  /// paper's aerodynamics, which has no rate term; < 0 damps (CLUSTERS.md 7: −0.3 [P]).
+  double pitch_damping_cmq = 0.0;
 };
 
 /// SRB of the validation case: Table 3 fits, S = π(3.7084/2)² m², L = 3.7084 m (MODEL.md,
@@ -60,7 +66,7 @@ AeroParams srb_aero_params();
 AeroParams parachute_aero_params(double nominal_radius_m = 18.5);
 
 /// Throws std::invalid_argument if the reference values or the α limit are not positive and
-/// finite, the limit is not in (0, π), or a coefficient is not finite.
+/// finite, the limit is not in (0, π), or a coefficient (C_mq included) is not finite.
 void validate(const AeroParams& params);
 
 /// Inputs of one load evaluation.
@@ -72,6 +78,9 @@ struct AeroInput {
   double force_factor = 1.0;
   /// Local over free-stream dynamic pressure (wake, Eq. 31); multiplies Q.
   double dynamic_pressure_ratio = 1.0;
+  /// Angular velocity of the body relative to N, body axes [rad/s] (only the pitch damping uses
+  /// it).
+  Vec3 w_B_rad_per_s = Vec3::Zero();
 };
 
 /// Loads at the reference point, body axes, and the flow quantities they came from.

@@ -10,11 +10,16 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "prps/sim/time_history.hpp"
 #include "prps/system/prps_model.hpp"
 #include "prps/system/state_names.hpp"
 
 namespace prps::sim {
+
+/// ISA standard sea-level density, the reference of the rate of descent ROD_SL [kg/m^3].
+inline constexpr double kStandardSeaLevelDensity = 1.225;
 
 /// East and north components of a horizontal N vector (Y_N, Z_N at azimuth psi_L; MODEL.md 1).
 inline std::array<double, 2> east_north(const Vec3& v_N, double azimuth_rad) {
@@ -76,6 +81,31 @@ double flyout_angle(const system::PrpsModel& model, const system::WorkspaceOf<L>
   const Vec3 vent = b3.origin.r_N + model.leg(i).parachute.reference_distance_m * b3.C_N_B.col(0);
   const Vec3 line = vent - apex;
   return std::atan2(line.cross(axis).norm(), line.dot(axis));
+}
+
+/// Riser twist of canopy i (CLUSTERS.md section 5): the rotation of the canopy relative to the
+/// payload about the canopy's own axis X_B3, the twist part of the swing-twist decomposition of
+/// C_B1_B3 (what winds the canopy's risers and lines up), in (-pi, pi].
+template <class L>
+double riser_twist(const system::WorkspaceOf<L>& ws, int i) {
+  const Mat3 C_B1_B3 = ws.kin[L::kPayloadBody].C_N_B.transpose() * ws.kin[L::canopy_body(i)].C_N_B;
+  const Eigen::Quaterniond q(C_B1_B3);
+  // The rotation's axis part along X_B3 (its B1 components: the axis is the same in both frames).
+  const double along = q.vec().dot(C_B1_B3.col(0));
+  double twist = 2.0 * std::atan2(along, q.w());
+  if (twist > kPi) twist -= 2.0 * kPi;
+  if (twist <= -kPi) twist += 2.0 * kPi;
+  return twist;
+}
+
+/// Pendulum angle of the payload under the cluster: between the upward vertical X_N and the line
+/// from the payload CG to the centroid of the canopy CGs (CLUSTERS.md section 5).
+template <class L>
+double pendulum_angle(const system::WorkspaceOf<L>& ws) {
+  Vec3 centroid = Vec3::Zero();
+  for (int k = 0; k < L::kCanopies; ++k) centroid += ws.kin[L::canopy_body(k)].cg.r_N;
+  const Vec3 line = centroid / L::kCanopies - ws.kin[L::kPayloadBody].cg.r_N;
+  return std::atan2(std::hypot(line.y(), line.z()), line.x());
 }
 
 /// Sum of the leg tensions, the load-share denominator (0 while every leg is slack).
@@ -236,7 +266,7 @@ const std::vector<ColumnSpec<L>>& column_specs() {
       {"rate_of_descent_sl", "m/s", S::kSystem,
        [](const R& r, int, int) {
          return -r.y[L::kNq + L::kTranslation] *
-                std::sqrt(r.ws.inputs.density_payload_kg_per_m3 / 1.225);
+                std::sqrt(r.ws.inputs.density_payload_kg_per_m3 / kStandardSeaLevelDensity);
        }},
       // Cluster quantities (CLUSTERS.md section 5): load share s_i = T_i / sum T, the cluster
       // load factor k_N = N max s_i, fly-out angles, contact count and smallest gap.
@@ -255,6 +285,10 @@ const std::vector<ColumnSpec<L>>& column_specs() {
        }},
       {"flyout", "rad", S::kClusterCanopy,
        [](const R& r, int i, int) { return detail::flyout_angle<L>(r.model, r.ws, i); }},
+      {"riser_twist", "rad", S::kClusterCanopy,
+       [](const R& r, int i, int) { return detail::riser_twist<L>(r.ws, i); }},
+      {"pendulum", "rad", S::kCluster,
+       [](const R& r, int, int) { return detail::pendulum_angle<L>(r.ws); }},
       {"contact_drag_factor", "", S::kClusterCanopy,
        [](const R& r, int i, int) { return r.canopy(i).contact_drag_factor; }},
       {"contact_pairs", "", S::kCluster,

@@ -4,6 +4,8 @@
 // steps and output rows.
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -26,6 +28,11 @@ struct CanopyMetrics {
   double max_swing_rad = 0.0;                 // angle of X_B3 from the vertical X_N
   double max_cg_distance_rate_m_per_s = 0.0;  // max |Lcm_dot| (neglected in the kinematics)
   long alpha_limited_rows = 0;                // rows above the alpha limit
+  /// Free-stream dynamic pressure at the payload CG at this canopy's line stretch, and the
+  /// opening-load factor C_k = peak riser tension / (q_ls C_A(0) S), its full-open drag area
+  /// (CLUSTERS.md 5); NaN when the run has no line stretch of the canopy or it has no aero.
+  double line_stretch_dynamic_pressure_Pa = std::numeric_limits<double>::quiet_NaN();
+  double opening_load_factor = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Peaks and extremes over every accepted step and output row (MODEL.md and issue 3 item 4). The
@@ -46,10 +53,20 @@ struct RunMetrics {
   std::array<long, 2> alpha_limited_rows{0, 0};  // payload, canopies: rows above the alpha limit
   double peak_confluence_tension_N = 0.0;        // confluence form
   double t_peak_confluence_tension_s = 0.0;
+  /// Peak of the canopies' summed riser tension, and the cluster load factor at the peaks,
+  /// k_N = N max_i(peak T_i) / peak(sum_i T_i): what one canopy must carry over an even share of
+  /// the system's opening load (1 for one canopy; set by finish_metrics).
+  double peak_total_riser_tension_N = 0.0;
+  double t_peak_total_riser_tension_s = 0.0;
+  double peak_cluster_load_factor = 1.0;
   std::vector<CanopyMetrics> canopies;
   long rows = 0;
   Vec3 final_velocity_N = Vec3::Zero();  // payload CG at the last row (touchdown if ground)
   Vec3 final_position_N = Vec3::Zero();
+  /// Rate of descent at the last row and its standard-sea-level value V sqrt(rho / 1.225)
+  /// (CLUSTERS.md 5) [m/s].
+  double final_rate_of_descent_m_per_s = 0.0;
+  double final_rate_of_descent_sl_m_per_s = 0.0;
   double final_east_m = 0.0, final_north_m = 0.0;  // landing point from the launch point
 };
 
@@ -75,10 +92,12 @@ void accumulate_peaks(const system::PrpsModel& model, double t, const system::Wo
     m.canopies.resize(L::kCanopies);
     for (int i = 0; i < L::kCanopies; ++i) m.canopies[i].name = model.leg(i).name;
   }
+  double total_tension = 0.0;
   for (int i = 0; i < L::kCanopies; ++i) {
     CanopyMetrics& c = m.canopies[i];
     const system::CanopyInputs& in = ws.inputs.canopies[i];
     const double tension = ws.riser_tension_N[i], aero = in.aero_force_N.norm();
+    total_tension += tension;
     const double swing = swing_angle(ws.kin[L::canopy_body(i)].C_N_B);
     peak(t, tension, c.peak_riser_tension_N, c.t_peak_riser_tension_s);
     peak(t, aero, c.peak_aero_force_N, c.t_peak_aero_force_s);
@@ -91,6 +110,7 @@ void accumulate_peaks(const system::PrpsModel& model, double t, const system::Wo
     m.max_cg_distance_rate_m_per_s =
         std::max(m.max_cg_distance_rate_m_per_s, c.max_cg_distance_rate_m_per_s);
   }
+  peak(t, total_tension, m.peak_total_riser_tension_N, m.t_peak_total_riser_tension_s);
   if constexpr (L::kConfluence) {
     peak(t, ws.confluence_tension_N, m.peak_confluence_tension_N, m.t_peak_confluence_tension_s);
   }
@@ -121,10 +141,27 @@ void accumulate_metrics(const system::PrpsModel& model, double t, const Vec<L::k
   ++m.rows;
   m.final_velocity_N = y.template segment<3>(L::kNq + L::kTranslation);
   m.final_position_N = y.template segment<3>(L::kTranslation);
+  m.final_rate_of_descent_m_per_s = -m.final_velocity_N.x();
+  m.final_rate_of_descent_sl_m_per_s =
+      m.final_rate_of_descent_m_per_s *
+      std::sqrt(ws.inputs.density_payload_kg_per_m3 / kStandardSeaLevelDensity);
   const auto en = east_north(m.final_position_N, model.params().environment.launch_azimuth_rad);
   m.final_east_m = en[0];
   m.final_north_m = en[1];
 }
+
+/// The metrics that need the whole run: the cluster load factor at the peaks and, from the state
+/// at each canopy's located line stretch (evaluated into `ws`, `leg` its canopy), the opening-load
+/// factor. Call line_stretch_metrics once per line-stretch event, then finish_metrics.
+template <class L>
+void line_stretch_metrics(int leg, const system::WorkspaceOf<L>& ws, RunMetrics& m) {
+  const auto& b1 = ws.kin[L::kPayloadBody];
+  const double q = 0.5 * ws.inputs.density_payload_kg_per_m3 *
+                   (b1.cg.v_N - ws.inputs.wind_payload_N).squaredNorm();
+  m.canopies[leg].line_stretch_dynamic_pressure_Pa = q;
+}
+
+void finish_metrics(const system::PrpsModel& model, RunMetrics& m);
 
 /// The name of an event kind in outputs ("line_stretch", "ground", ...).
 const char* to_string(EventKind kind);

@@ -94,6 +94,21 @@ const char* to_string(EventKind kind) {
   return "event";
 }
 
+void finish_metrics(const system::PrpsModel& model, RunMetrics& m) {
+  const auto n = static_cast<double>(m.canopies.size());
+  if (m.canopies.size() > 1 && m.peak_total_riser_tension_N > 0.0) {
+    m.peak_cluster_load_factor = n * m.peak_riser_tension_N / m.peak_total_riser_tension_N;
+  }
+  for (std::size_t i = 0; i < m.canopies.size(); ++i) {
+    CanopyMetrics& c = m.canopies[i];
+    const auto& aero = model.leg(static_cast<int>(i)).parachute.aero;
+    const double q = c.line_stretch_dynamic_pressure_Pa;
+    if (!aero || !(q > 0.0)) continue;
+    const double cds = aero->coefficients.axial(0.0) * aero->ref_area_m2;  // full open, alpha 0
+    if (cds > 0.0) c.opening_load_factor = c.peak_riser_tension_N / (q * cds);
+  }
+}
+
 std::vector<std::tuple<EventKind, std::string, double>> inflation_boundaries(
     const models::InflationSchedule& schedule) {
   std::vector<std::tuple<EventKind, std::string, double>> out;
@@ -291,6 +306,24 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
     result.rejected_steps = r.rejected_steps;
     result.rhs_evaluations = r.rhs_evaluations;
     for (const auto& hit : r.events) result.events.push_back({hit.kind, hit.leg, hit.name, hit.t});
+    // q at each canopy's line stretch: the located event of a riser that pays out, else the
+    // schedule's line-stretch time of a riser taut from the start (t = 0, or its stage event).
+    for (int i = 0; i < L::kCanopies && !result.metrics.canopies.empty(); ++i) {
+      const bool pays_out = y0[L::riser_extension(i)] < model.leg(i).riser.unstretched_length_m;
+      const double t_ls =
+          model.inflation(i) ? model.inflation(i)->boundaries().line_stretch_s : 0.0;
+      if (!pays_out && t_ls <= 0.0) {
+        line_stretch_metrics<L>(i, outputs.output(model, 0.0, y0), result.metrics);
+        continue;
+      }
+      for (const auto& hit : r.events) {
+        if (hit.leg != i) continue;
+        if (pays_out ? hit.kind == EventKind::kLineStretch : std::abs(hit.t - t_ls) < 1e-9) {
+          line_stretch_metrics<L>(i, outputs.output(model, hit.t, hit.y), result.metrics);
+          break;
+        }
+      }
+    }
     result.message = r.message;
     switch (r.reason) {
       case StopReason::kEndTime:
@@ -327,6 +360,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         fmt::format("a model left its domain after t = {:.6f} s: {}", last_output_t, e.what());
     keep_last_output();
   }
+  finish_metrics(model, result.metrics);
   // Every failure names its time and quantity above; add the stage of the descent it happened in.
   if (result.status != RunStatus::kCompleted && result.status != RunStatus::kGround) {
     result.message += fmt::format(" [stage: {}]", stage_at(model, result.t_final_s));

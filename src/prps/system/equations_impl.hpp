@@ -170,6 +170,7 @@ struct EquationsImpl {
     if (p.payload.aero) {
       models::AeroInput a;
       a.v_air_B_m_per_s = b1.C_N_B.transpose() * v_air_O1_N;
+      a.w_B_rad_per_s = b1.w_NB_B;
       a.density_kg_per_m3 = in.density_payload_kg_per_m3;
       a.force_factor = p.aero.inflation_factor_on_payload ? in.canopies[0].f_inf : 1.0;
       in.aero_payload = models::aero_loads(*p.payload.aero, a);
@@ -205,6 +206,7 @@ struct EquationsImpl {
       }
       models::AeroInput a;
       a.v_air_B_m_per_s = b3.C_N_B.transpose() * v_air_N;
+      a.w_B_rad_per_s = b3.w_NB_B;
       a.density_kg_per_m3 = c.density_kg_per_m3;
       a.force_factor = c.f_inf * c.contact_drag_factor;
       a.dynamic_pressure_ratio = c.wake_ratio;
