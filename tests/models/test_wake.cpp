@@ -120,6 +120,42 @@ TEST(Wake, NotDownstreamMeansNoWake) {
   EXPECT_EQ(wake_dynamic_pressure_ratio(p, 14.04, std::nan("")).dynamic_pressure_ratio, 1.0);
 }
 
+// Wake shadowing of one canopy by another (CLUSTERS.md 2): Eq. 31 on the axis, the point value
+// for a small canopy off it, no shadow outside [0, max), a smooth fade, and a ratio in [0, 1].
+TEST(WakeShadow, ReducesToEq31OnTheAxisAndToThePointValueOffIt) {
+  using prps::models::shadow_dynamic_pressure_ratio;
+  WakeParams p;
+  p.forebody_diameter_m = 30.0;        // the upstream canopy's inflated diameter
+  const double z = 60.0, max = 150.0;  // 2 D behind, 5 D shadow length
+  const WakeSample axis = wake_dynamic_pressure_ratio(p, 12.0, z);
+  ASSERT_LT(axis.d1, 1.0);
+  EXPECT_NEAR(shadow_dynamic_pressure_ratio(p, 12.0, z, 0.0, max), axis.dynamic_pressure_ratio,
+              1e-14);
+  const double offset = 20.0, o = offset / p.forebody_diameter_m;
+  const double point = std::pow(1.0 - axis.d1 * std::exp(axis.d2 * o * o), 2);
+  EXPECT_NEAR(shadow_dynamic_pressure_ratio(p, 1e-6, z, offset, max), point, 1e-12);
+  // Farther off the axis, less shadow.
+  EXPECT_LT(shadow_dynamic_pressure_ratio(p, 12.0, z, 10.0, max),
+            shadow_dynamic_pressure_ratio(p, 12.0, z, 30.0, max));
+  // Outside the shadow: upstream, beside (z = 0) or beyond the shadow length.
+  EXPECT_EQ(shadow_dynamic_pressure_ratio(p, 12.0, -5.0, 0.0, max), 1.0);
+  EXPECT_EQ(shadow_dynamic_pressure_ratio(p, 12.0, 0.0, 0.0, max), 1.0);
+  EXPECT_EQ(shadow_dynamic_pressure_ratio(p, 12.0, max, 0.0, max), 1.0);
+  // The fade over the last 10 %: unfaded at its start, continuous at its end.
+  const double start = 0.9 * max;
+  EXPECT_NEAR(shadow_dynamic_pressure_ratio(p, 12.0, start, 0.0, max),
+              wake_dynamic_pressure_ratio(p, 12.0, start).dynamic_pressure_ratio, 1e-14);
+  EXPECT_NEAR(shadow_dynamic_pressure_ratio(p, 12.0, max * (1.0 - 1e-9), 0.0, max), 1.0, 1e-9);
+  // Near the upstream canopy Eq. 32's D1 exceeds 1; capped, the ratio stays a fraction.
+  for (const double zz : {0.01, 0.5, 5.0, 20.0, 100.0}) {
+    for (const double off : {0.0, 5.0, 15.0, 40.0}) {
+      const double r = shadow_dynamic_pressure_ratio(p, 12.0, zz, off, max);
+      EXPECT_GE(r, 0.0) << zz << " " << off;
+      EXPECT_LE(r, 1.0) << zz << " " << off;
+    }
+  }
+}
+
 TEST(Wake, ValidatesParameters) {
   EXPECT_NO_THROW(prps::models::validate(WakeParams{}));
   WakeParams p;

@@ -335,6 +335,42 @@ TEST(ClusterOutputs, RiserTwistAndPendulumAngle) {
   EXPECT_GT(at("pendulum"), 1.0 * kDegToRad);  // two legs straight, one spread: off the vertical
 }
 
+// Wake shadowing (CLUSTERS.md 2): two legs on one straight line, one riser 40 m longer, the
+// system descending: the far canopy flies in the near one's wake (Q reduced, its aero force by
+// the same factor), the near one sees no shadow; switched off, neither does.
+TEST(ClusterShadowing, TheTrailingCanopyFliesInTheLeadingOnesWake) {
+  using L = ClusterLayout<2, AttachmentForm::kPayload>;
+  ClusterOptions o;
+  o.canopies = 2;
+  o.density = 1.0;
+  o.contact = true;
+  o.extra = "\n[contact]\nwake_shadowing = true\n";
+  io::Scenario sc = cluster_scenario(o);
+  for (int i = 0; i < 2; ++i) {
+    sc.q0[L::riser_rotation(i)] = sc.q0[L::riser_rotation(i) + 1] = 0.0;
+    sc.q0.segment<3>(L::canopy_rotation(i)).setZero();
+  }
+  sc.q0.segment<3>(L::kPayloadRotation).setZero();
+  sc.q0[L::riser_extension(1)] += 40.0;
+  sc.params.contact.enabled = false;  // the spheres are 40 m apart on one line: no overlap anyway
+  const auto evaluate_with = [&](bool shadowing) {
+    sc.params.contact.wake_shadowing = shadowing;
+    const PrpsModel model(sc.params);
+    WorkspaceOf<L> ws;
+    prepare<L>(model, 5.0, Vec<L::kNq>(sc.q0), Vec<L::kNu>(sc.u0), ws);
+    return ws.inputs;
+  };
+  const ModelInputs<2> on = evaluate_with(true), off = evaluate_with(false);
+  EXPECT_EQ(on.canopies[0].shadow_ratio, 1.0);
+  EXPECT_LT(on.canopies[1].shadow_ratio, 0.9);
+  EXPECT_GT(on.canopies[1].shadow_ratio, 0.0);
+  EXPECT_EQ(off.canopies[1].shadow_ratio, 1.0);
+  EXPECT_NEAR(on.canopies[1].aero_force_N.norm(),
+              on.canopies[1].shadow_ratio * off.canopies[1].aero_force_N.norm(),
+              1e-9 * off.canopies[1].aero_force_N.norm());
+  EXPECT_EQ(on.canopies[0].aero_force_N, off.canopies[0].aero_force_N);
+}
+
 TEST(ClusterContact, OverlappingCanopiesAtTheStartAreRejected) {
   ClusterOptions o;
   o.canopies = 2;

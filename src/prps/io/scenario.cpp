@@ -608,6 +608,19 @@ void read_contact(TableReader& root, Scenario& sc) {
   c.law.damping_ratio =
       t.number_or("damping_ratio", c.law.damping_ratio, "", Range::non_negative());
   c.law.drag_loss = t.number_or("drag_loss", c.law.drag_loss, "", Range::closed(0.0, 1.0));
+  c.wake_shadowing = t.boolean_or("wake_shadowing", false);
+  c.shadow_length_diameters = t.number_or("shadow_length_diameters", c.shadow_length_diameters, "",
+                                          {0.0, 100.0, false, true});
+  if (c.wake_shadowing) {
+    for (const system::LegParams& leg : sc.params.legs) {
+      if (!leg.parachute.canopy && !(leg.parachute.contact_radius_m > 0.0)) {
+        t.fail("wake_shadowing",
+               fmt::format("canopy '{}' has no size for the shadowing model: give it a "
+                           "[canopy.geometry] or contact_radius_m",
+                           leg.name));
+      }
+    }
+  }
   t.finish();
   if (!c.enabled) return;
   for (std::size_t i = 0; i < sc.params.legs.size(); ++i) {

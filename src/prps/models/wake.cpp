@@ -1,5 +1,6 @@
 #include "prps/models/wake.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -49,6 +50,29 @@ WakeSample wake_dynamic_pressure_ratio(const WakeParams& p, double canopy_radius
   out.dynamic_pressure_ratio =
       1.0 - 2.0 * out.d1 * expm1_over_x(x) + out.d1 * out.d1 * expm1_over_x(2.0 * x);
   return out;
+}
+
+double shadow_dynamic_pressure_ratio(const WakeParams& p, double canopy_radius_m, double distance_m,
+                                     double offset_m, double max_distance_m) {
+  if (!(distance_m > 0.0) || !(distance_m < max_distance_m)) return 1.0;
+  const double z_bar = distance_m / p.forebody_diameter_m;
+  const double r_bar = canopy_radius_m / p.forebody_diameter_m;
+  const double o_bar = offset_m / p.forebody_diameter_m;
+  const double d1 = std::min(1.0, p.deficit_amplitude / std::pow(z_bar, p.amplitude_exponent));
+  const double d2 =
+      -1.0 / (kLog10E * p.spread * p.spread * std::pow(z_bar, 2.0 * p.spread_exponent));
+  const double g = std::exp(d2 * o_bar * o_bar);
+  const double x = d2 * r_bar * r_bar;
+  const double ratio =
+      1.0 - 2.0 * d1 * g * expm1_over_x(x) + d1 * d1 * g * g * expm1_over_x(2.0 * x);
+  // Fade over the last 10 % of the shadow length (smoothstep: value and slope continuous).
+  const double fade_start = 0.9 * max_distance_m;
+  double w = 1.0;
+  if (distance_m > fade_start) {
+    const double s = (distance_m - fade_start) / (max_distance_m - fade_start);
+    w = 1.0 - s * s * (3.0 - 2.0 * s);
+  }
+  return 1.0 - w * (1.0 - ratio);
 }
 
 }  // namespace prps::models

@@ -35,4 +35,17 @@ struct WakeSample {
 WakeSample wake_dynamic_pressure_ratio(const WakeParams& params, double canopy_radius_m,
                                        double distance_m);
 
+/// Wake shadowing of one canopy by another (CLUSTERS.md section 2, optional): the downstream
+/// canopy (radius `canopy_radius_m`) sits `distance_m` behind the upstream one along its flow and
+/// `offset_m` off that line; `params.forebody_diameter_m` is the upstream canopy's inflated
+/// diameter D. The ratio is Eq. 31 with the centre-line deficit capped at full stagnation
+/// (D1 <= 1: near the upstream canopy Eq. 32's D1 grows without bound and (u/U) would turn
+/// negative), the deficit terms weighted by the Gaussian's value at the offset,
+///   Q/Q_inf = 1 − 2 D1 g E(x) + D1² g² E(2x),  g = exp(D2 (offset/D)²),  E(x) = (e^x − 1)/x,
+/// x = D2 (r/D)² (exact on the axis, and for a small canopy at any offset), and faded out over
+/// the last 10 % of `max_distance_m` (smoothstep, so the loads stay smooth for the integrator).
+/// 1 outside (distance <= 0 or >= max_distance_m). No validation (call validate() once).
+double shadow_dynamic_pressure_ratio(const WakeParams& params, double canopy_radius_m,
+                                     double distance_m, double offset_m, double max_distance_m);
+
 }  // namespace prps::models

@@ -289,6 +289,8 @@ const std::vector<ColumnSpec<L>>& column_specs() {
        [](const R& r, int i, int) { return detail::riser_twist<L>(r.ws, i); }},
       {"pendulum", "rad", S::kCluster,
        [](const R& r, int, int) { return detail::pendulum_angle<L>(r.ws); }},
+      {"shadow_ratio", "", S::kClusterCanopy,
+       [](const R& r, int i, int) { return r.canopy(i).shadow_ratio; }},
       {"contact_drag_factor", "", S::kClusterCanopy,
        [](const R& r, int i, int) { return r.canopy(i).contact_drag_factor; }},
       {"contact_pairs", "", S::kCluster,

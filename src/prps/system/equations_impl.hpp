@@ -155,6 +155,34 @@ struct EquationsImpl {
     }
   }
 
+  // Wake shadowing (CLUSTERS.md section 2, optional): each canopy's Q in the wakes of the others,
+  // taken about their contact spheres (centre and inflated radius) and their air-relative flow at
+  // the CG; the ratios of several upstream canopies multiply.
+  static void shadow_ratios(const PrpsModel& model, Ws& ws) {
+    ModelInputs<NC>& in = ws.inputs;
+    for (CanopyInputs& c : in.canopies) c.shadow_ratio = 1.0;
+    const ContactOptions& options = model.params().contact;
+    if (NC < 2 || !options.wake_shadowing) return;
+    std::array<models::ContactBody, NC> bodies;
+    for (int i = 0; i < NC; ++i) bodies[i] = contact_body(model, i, ws);
+    models::WakeParams wake = model.params().aero.wake.value_or(models::WakeParams{});
+    for (int j = 0; j < NC; ++j) {
+      const Vec3 v_air_N = ws.kin[L::canopy_body(j)].cg.v_N - in.canopies[j].wind_N;
+      const double speed = v_air_N.norm(), diameter = 2.0 * bodies[j].radius_m;
+      if (!(speed > 0.0) || !(diameter > 0.0)) continue;
+      const Vec3 downstream_N = -v_air_N / speed;  // the air leaves canopy j along -v_air
+      wake.forebody_diameter_m = diameter;
+      for (int i = 0; i < NC; ++i) {
+        if (i == j) continue;
+        const Vec3 d_N = bodies[i].centre_N - bodies[j].centre_N;
+        const double z = d_N.dot(downstream_N);
+        in.canopies[i].shadow_ratio *= models::shadow_dynamic_pressure_ratio(
+            wake, bodies[i].radius_m, z, (d_N - z * downstream_N).norm(),
+            options.shadow_length_diameters * diameter);
+      }
+    }
+  }
+
   // Aerodynamic loads of the payload and every canopy (Eqs. 30-32, 39; MODEL.md section 4) as
   // loads at the CGs.
   static void aero_loads(const PrpsModel& model, const LoadSink& sink) {
@@ -178,8 +206,9 @@ struct EquationsImpl {
       sink.add(L::kPayloadBody, kAero, {in.aero_force_payload_N, in.aero_payload.moment_ref_B_Nm});
     }
 
+    shadow_ratios(model, ws);
     // Each canopy: reference point J2 + L1 X_B3, velocity at the CG (option: at the reference
-    // point), density at the CG, f = f_inf, wake of the forebody on Q.
+    // point), density at the CG, f = f_inf, wake of the forebody (and of the other canopies) on Q.
     for (int i = 0; i < NC; ++i) {
       CanopyInputs& c = in.canopies[i];
       c.aero = models::AeroLoads{};
@@ -204,6 +233,7 @@ struct EquationsImpl {
         c.wake_ratio =
             models::wake_dynamic_pressure_ratio(*p.aero.wake, radius, z).dynamic_pressure_ratio;
       }
+      c.wake_ratio *= c.shadow_ratio;
       models::AeroInput a;
       a.v_air_B_m_per_s = b3.C_N_B.transpose() * v_air_N;
       a.w_B_rad_per_s = b3.w_NB_B;

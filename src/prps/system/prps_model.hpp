@@ -54,7 +54,8 @@ struct CanopyInputs {
   double density_rate_kg_per_m3_s = 0.0;    // rho_dot = drho/dh hdot at O3
   models::CanopyProperties canopy;          // when the canopy model is on
   double cg_distance_rate_m_per_s = 0.0;    // Lcm_dot (neglected in the kinematics, MODEL.md 2)
-  double wake_ratio = 1.0;                  // Q_par / Q_inf (Eq. 31)
+  double wake_ratio = 1.0;                  // Q_par / Q_inf (Eq. 31), shadowing included
+  double shadow_ratio = 1.0;  // the other canopies' wakes alone (CLUSTERS.md 2, optional)
   models::AeroLoads aero;
   Vec3 aero_force_N = Vec3::Zero();
   double transfer_mass_rate_kg_per_s = 0.0;  // lambda Ldot while its riser pays out

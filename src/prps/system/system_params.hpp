@@ -96,6 +96,11 @@ struct AeroOptions {
 struct ContactOptions {
   bool enabled = false;
   models::ContactParams law;
+  /// Wake shadowing of one canopy by another (CLUSTERS.md section 2, models/wake.hpp), with or
+  /// without contact forces; the wake constants are [wake]'s (or its defaults), the forebody
+  /// diameter the upstream canopy's inflated one.
+  bool wake_shadowing = false;
+  double shadow_length_diameters = 5.0;  // [S] NASA Langley: adverse wake up to about 5 D
 };
 
 struct PrpsParams {
