@@ -111,8 +111,10 @@ def cluster(rows, out):
         return False
     panels = [("touchdown_rod_sl_m_per_s", "rate of descent at standard sea level [m/s]"),
               ("cluster_load_factor", "cluster load factor N max(peak T_i) / peak sum T"),
+              ("cluster_opening_load_factor",
+               "cluster opening-load factor (canopy aero forces)"),
               ("max_opening_load_factor", "opening-load factor C_k (largest canopy)")]
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    fig, axes = plt.subplots(1, 4, figsize=(17, 4))
     for ax, (col, label) in zip(axes, panels):
         values = finite([float(r[col]) for r in ok if col in r])
         if values:

@@ -244,6 +244,10 @@ struct HistoryDifference {
   double newton_euler = 0.0;        // over the whole run
   double newton_euler_early = 0.0;  // up to t_early
   double perturbed = 0.0;           // Kane from the perturbed start, over the whole run
+  /// The predictability horizon: the last output time at which the perturbed run is still within
+  /// 1e-9 of the Kane run, and the Newton-Euler difference up to it.
+  double horizon_s = 0.0;
+  double newton_euler_in_horizon = 0.0;
 };
 
 template <class L>
@@ -289,7 +293,12 @@ HistoryDifference vacuum_history_difference(const io::Scenario& sc, double t_end
     if (0.1 * static_cast<double>(i) <= t_early + 1e-9) {
       d.newton_euler_early = std::max(d.newton_euler_early, ne_i);
     }
-    d.perturbed = std::max(d.perturbed, difference(q_perturbed[i], q_kane[i]));
+    const double perturbed_i = difference(q_perturbed[i], q_kane[i]);
+    d.perturbed = std::max(d.perturbed, perturbed_i);
+    if (d.perturbed <= 1e-9) {
+      d.horizon_s = 0.1 * static_cast<double>(i);
+      d.newton_euler_in_horizon = std::max(d.newton_euler_in_horizon, ne_i);
+    }
   }
   // The run must have moved: the legs swing and the risers stretch.
   EXPECT_GT((q_kane.back() - q_kane.front()).template head<L::kTranslation>().norm(), 0.1);
@@ -297,11 +306,11 @@ HistoryDifference vacuum_history_difference(const io::Scenario& sc, double t_end
 }
 
 // The payload form over 20 s agrees to 1e-8 (round-off stays near 1e-13). The confluence form
-// swings chaotically: one part in 1e15 of one initial speed grows to 1e-7 ... 2e-6 by 20 s
-// (depending on the build's rounding), so there the formulations agree to 1e-8 over the first
-// 8 s and, over 20 s, to the chaos-limited 1e-5 (measured 3e-7; the perturbed run is recorded
-// beside it as the yardstick, not compared: its size moves with the rounding too). Its fast axial
-// mode (the light confluence point between the stiff risers) needs the smaller step.
+// swings chaotically: one part in 1e15 of one initial speed moves its Kane history by 1e-9
+// within a few seconds and by O(1) by 20 s (how soon depends on the initial state and on the
+// build's rounding), so there the formulations are held to 1e-8 over the predictability horizon,
+// the time the perturbed run stays within 1e-9, which must be at least 2 s. Its fast axial mode
+// (the light confluence point between the stiff risers) needs the smaller step.
 TEST(TreeNewtonEuler, VacuumHistoriesMatchKane) {
   ClusterOptions o;
   o.canopies = 3;
@@ -311,15 +320,16 @@ TEST(TreeNewtonEuler, VacuumHistoriesMatchKane) {
   const HistoryDifference confluence =
       vacuum_history_difference<Confluence3>(test::cluster_scenario(o), 20.0, 0.002, 8.0);
   RecordProperty("max_rel_q_diff_payload_20s", fmt::format("{:.3e}", payload.newton_euler));
+  RecordProperty("confluence_horizon_s", fmt::format("{:.1f}", confluence.horizon_s));
+  RecordProperty("max_rel_q_diff_confluence_horizon",
+                 fmt::format("{:.3e}", confluence.newton_euler_in_horizon));
   RecordProperty("max_rel_q_diff_confluence_8s",
                  fmt::format("{:.3e}", confluence.newton_euler_early));
-  RecordProperty("max_rel_q_diff_confluence_20s", fmt::format("{:.3e}", confluence.newton_euler));
   RecordProperty("max_rel_q_diff_confluence_perturbed_20s",
                  fmt::format("{:.3e}", confluence.perturbed));
   EXPECT_LT(payload.newton_euler, 1e-8);
-  EXPECT_LT(confluence.newton_euler_early, 1e-8);
-  EXPECT_LT(confluence.newton_euler, 1e-5);
-  EXPECT_GT(confluence.perturbed, 1e-9);  // the chaos that justifies the window is there
+  EXPECT_GE(confluence.horizon_s, 2.0);
+  EXPECT_LT(confluence.newton_euler_in_horizon, 1e-8);
 }
 
 // Each body's Newton equation with the reported reactions, the CG accelerations taken by central
@@ -374,7 +384,7 @@ TEST(TreeNewtonEuler, ReactionsSatisfyEachBodysNewtonEquation) {
   o.density = 0.6;
   o.damping = true;
   o.contact = true;
-  o.contact_radius_m = 12.0;
+  o.contact_radius_m = 11.0;  // the legs' spheres 1 m apart at t = 0
   check_reactions<Payload3>(test::cluster_scenario(o), 15u);
   o.confluence = true;
   check_reactions<Confluence3>(test::cluster_scenario(o), 16u);

@@ -304,12 +304,11 @@ TEST(ClusterOutputs, RiserTwistAndPendulumAngle) {
   io::Scenario sc = cluster_scenario(o);
   sc.q0[L::riser_rotation(0)] = 0.0;
   sc.q0[L::riser_rotation(0) + 1] = 0.0;
-  sc.q0[L::canopy_rotation(0)] = 0.0;
-  sc.q0[L::canopy_rotation(0) + 1] = 30.0 * kDegToRad;  // phi_par: about X_B3
-  sc.q0[L::canopy_rotation(0) + 2] = 0.0;
+  sc.q0.segment<3>(L::canopy_rotation(0)).setZero();
+  sc.q0[L::canopy_angle(0, 1)] = 30.0 * kDegToRad;  // phi_par: about X_B3
   sc.q0[L::riser_rotation(1)] = 0.0;
   sc.q0[L::riser_rotation(1) + 1] = 0.0;
-  sc.q0[L::canopy_rotation(1)] = 20.0 * kDegToRad;  // theta_par: a swing, no twist
+  sc.q0[L::canopy_angle(1, 0)] = 20.0 * kDegToRad;  // theta_par: a swing, no twist
   const PrpsModel model(sc.params);
   const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
   ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
@@ -371,6 +370,28 @@ TEST(ClusterShadowing, TheTrailingCanopyFliesInTheLeadingOnesWake) {
   EXPECT_EQ(on.canopies[0].aero_force_N, off.canopies[0].aero_force_N);
 }
 
+// A cluster's canopy joint is Y-Z-X (system/cluster_layout.hpp): a canopy twisted through 90 deg
+// and on about its own axis relative to its riser flies on (the paper's Y-X-Z would stop at
+// phi_par = 90 deg), and the initial angles keep their axes: phi_par_deg is still about X.
+TEST(ClusterJoints, ACanopyTwistsThroughNinetyDegreesWithoutASingularity) {
+  using L = ClusterLayout<2, AttachmentForm::kPayload>;
+  static_assert(L::kCanopyTwistLast && !PaperLayout::kCanopyTwistLast);
+  static_assert(L::canopy_angle(0, 1) == L::canopy_rotation(0) + 2);
+  ClusterOptions o;
+  o.canopies = 2;
+  o.end_time_s = 2.0;
+  o.extra = "";
+  io::Scenario sc = cluster_scenario(o);
+  sc.u0[L::canopy_angle(0, 1)] = 180.0 * kDegToRad;  // 180 deg/s about the canopy's axis
+  sc.q0[L::canopy_angle(0, 1)] = 80.0 * kDegToRad;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+  EXPECT_GT(r.q_final[L::canopy_angle(0, 1)], 250.0 * kDegToRad);
+  EXPECT_EQ(state_names(model).q[L::canopy_angle(0, 1)], "phi_par" + canopy_suffix(model, 0));
+  EXPECT_EQ(state_names(model).q[L::canopy_rotation(0) + 1], "psi_par" + canopy_suffix(model, 0));
+}
+
 TEST(ClusterContact, OverlappingCanopiesAtTheStartAreRejected) {
   ClusterOptions o;
   o.canopies = 2;
@@ -418,8 +439,8 @@ double orion_like_final_rod_sl(const std::string& file, std::size_t mains) {
 }
 
 // CLUSTERS.md 6b estimates 7.6 m/s on three and 9.3 m/s on two from CdS 880 m^2 per main on
-// 9 525 kg, as one composite canopy of the summed drag area. prps lands 8.7 % and 6.0 % faster,
-// with no constant tuned: each main flies out by 11.4 deg (9.7 deg on two), which tilts its axial
+// 9 525 kg, as one composite canopy of the summed drag area. prps lands 8.7 % and 6.2 % faster,
+// with no constant tuned: each main flies out by 11.4 deg (9.6 deg on two), which tilts its axial
 // force and lowers Table 3's C_A (0.5755 - 0.8091 alpha^2), the canopies overlap as contact
 // spheres (drag-area factor 0.950, 0.963 on two; [P] contact constants), and the canopies' own
 // weight (136 kg each [P]) hangs under them too. The tests hold the measured values to 1 %
@@ -432,7 +453,7 @@ TEST(ClusterReference, OrionLikeMainsLandFasterThanTheCompositeCanopyEstimate) {
 
 TEST(ClusterReference, OrionLikeOneMainOutMeetsTheTwoMainRequirement) {
   const double rod_sl = orion_like_final_rod_sl("orion_like_one_main_out.toml", 2);
-  EXPECT_NEAR(rod_sl, 9.86, 0.01 * 9.86);
+  EXPECT_NEAR(rod_sl, 9.88, 0.01 * 9.88);
   EXPECT_LE(rod_sl, 10.06);  // the requirement on two mains [S]
 }
 

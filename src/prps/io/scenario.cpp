@@ -569,8 +569,7 @@ void read_cluster(TableReader& root, Scenario& sc) {
       std::vector<InitialEntry> entries{{system::kLRiser, ext, leg.riser.unstretched_length_m}};
       for (int a = 0; a < 2; ++a)
         entries.push_back({system::kThetaRiser + a, L::riser_rotation(i) + a});
-      for (int a = 0; a < 3; ++a)
-        entries.push_back({system::kThetaPar + a, L::canopy_rotation(i) + a});
+      for (int a = 0; a < 3; ++a) entries.push_back({system::kThetaPar + a, L::canopy_angle(i, a)});
       read_initial_entries(initial, entries, sc.q0, sc.u0);
       check_rigid_start(initial, leg.riser, sc.u0[ext]);
       if (t.has("deployment")) {

@@ -48,6 +48,7 @@ std::array<double, kNumOutcomes> outcomes_of(const sim::RunResult& r) {
           kRadToDeg * m.max_parachute_swing_rad,
           m.final_rate_of_descent_sl_m_per_s,
           m.peak_cluster_load_factor,
+          m.peak_cluster_aero_load_factor,
           max_opening_load_factor(m),
           r.t_final_s,
           static_cast<double>(r.steps),

@@ -17,7 +17,7 @@
 namespace prps::mc {
 
 /// Summary outcomes of a run, in the CSV's column order (names carry their units).
-inline constexpr std::array<const char*, 18> kOutcomeNames{"touchdown_speed_m_per_s",
+inline constexpr std::array<const char*, 19> kOutcomeNames{"touchdown_speed_m_per_s",
                                                            "touchdown_vertical_speed_m_per_s",
                                                            "landing_east_m",
                                                            "landing_north_m",
@@ -29,6 +29,7 @@ inline constexpr std::array<const char*, 18> kOutcomeNames{"touchdown_speed_m_pe
                                                            "max_parachute_swing_deg",
                                                            "touchdown_rod_sl_m_per_s",
                                                            "cluster_load_factor",
+                                                           "cluster_opening_load_factor",
                                                            "max_opening_load_factor",
                                                            "time_of_flight_s",
                                                            "steps",

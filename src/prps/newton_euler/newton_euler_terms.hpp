@@ -54,6 +54,23 @@ inline JointRates spherical_joint(double phi, double psi, const Vec3& rates) {
   return j;
 }
 
+/// Spherical joint riser -> canopy of a cluster, Ry(theta) Rz(psi) Rx(phi) (twist last,
+/// system/cluster_layout.hpp): w_rel = theta_dot (Rz Rx)^T e_y + psi_dot Rx^T e_z + phi_dot e_x
+/// in the canopy frame, columns (sin psi, cos psi cos phi, -cos psi sin phi), (0, sin phi,
+/// cos phi), e_x, and their time derivatives by the chain rule. `rates` = (theta_dot, psi_dot,
+/// phi_dot), the coordinates' order.
+inline JointRates spherical_joint_yzx(double psi, double phi, const Vec3& rates) {
+  const double sp = std::sin(psi), cp = std::cos(psi), sf = std::sin(phi), cf = std::cos(phi);
+  const double theta_dot = rates[0], psi_dot = rates[1], phi_dot = rates[2];
+  JointRates j;
+  j.G << sp, 0, 1, cp * cf, sf, 0, -cp * sf, cf, 0;
+  const Vec3 dcol0(cp * psi_dot, -sp * cf * psi_dot - cp * sf * phi_dot,
+                   sp * sf * psi_dot - cp * cf * phi_dot);
+  const Vec3 dcol1(0.0, cf * phi_dot, -sf * phi_dot);
+  j.Gdot_qdot = theta_dot * dcol0 + psi_dot * dcol1;
+  return j;
+}
+
 /// Angular acceleration of a child body through its joint, child frame:
 /// alpha_C = C_C_P alpha_P + G qddot + Gdot qdot + (C_C_P w_P) x (G qdot)
 /// (the relative angular velocity differentiated in N: its rate in C plus w_C x w_rel = w_P x

@@ -15,14 +15,19 @@ using multibody::JointSpec;
 using multibody::PointSpec;
 
 // The joints whose relations are written out in newton_euler_terms.hpp: the free root, the
-// risers' universal Y-Z and the canopies' spherical Y-X-Z. A layout with any other joint would
-// need its own relation, so it does not compile here.
+// risers' universal Y-Z and the canopies' spherical Y-X-Z or Y-Z-X. A layout with any other joint
+// would need its own relation, so it does not compile here.
 constexpr bool is_universal(const JointSpec& j) {
   return j.rotation.count == 2 && j.rotation.axes[0] == Axis::kY && j.rotation.axes[1] == Axis::kZ;
 }
-constexpr bool is_spherical(const JointSpec& j) {
+// A canopy's spherical joint: Y-X-Z (one canopy, Eq. 6) or Y-Z-X (a cluster, twist last).
+constexpr bool is_twist_last(const JointSpec& j) {
   return j.rotation.count == 3 && j.rotation.axes[0] == Axis::kY &&
-         j.rotation.axes[1] == Axis::kX && j.rotation.axes[2] == Axis::kZ;
+         j.rotation.axes[1] == Axis::kZ && j.rotation.axes[2] == Axis::kX;
+}
+constexpr bool is_spherical(const JointSpec& j) {
+  return is_twist_last(j) || (j.rotation.count == 3 && j.rotation.axes[0] == Axis::kY &&
+                              j.rotation.axes[1] == Axis::kX && j.rotation.axes[2] == Axis::kZ);
 }
 template <class L>
 constexpr bool has_known_joints() {
@@ -103,8 +108,10 @@ struct TreeSolve {
       // Angular acceleration through the joint (Eqs. 5-6, 10, 14b, 14d).
       const int r = joint.rate_index, n = joint.rotation.count;
       const detail::JointRates rates =
-          is_universal(joint)
-              ? detail::universal_joint(q[joint.angle_index + 1], u[r], u[r + 1])
+          is_universal(joint) ? detail::universal_joint(q[joint.angle_index + 1], u[r], u[r + 1])
+          : is_twist_last(joint)
+              ? detail::spherical_joint_yzx(q[joint.angle_index + 1], q[joint.angle_index + 2],
+                                            u.template segment<3>(r))
               : detail::spherical_joint(q[joint.angle_index + 1], q[joint.angle_index + 2],
                                         u.template segment<3>(r));
       const Vec3 w_rel_C = rates.G.leftCols(n) * u.segment(r, n);

@@ -23,10 +23,12 @@ namespace {
 
 // The statistics whose largest values are the worst runs: loads, landing speeds, swing.
 constexpr const char* kWorstStatistics[] = {
-    "peak_riser_tension_N",        "peak_opening_load_N",     "peak_payload_load_factor_g",
-    "peak_payload_acceleration_g", "touchdown_speed_m_per_s", "touchdown_vertical_speed_m_per_s",
-    "max_payload_swing_deg",       "max_parachute_swing_deg", "touchdown_rod_sl_m_per_s",
-    "cluster_load_factor",         "max_opening_load_factor"};
+    "peak_riser_tension_N",        "peak_opening_load_N",
+    "peak_payload_load_factor_g",  "peak_payload_acceleration_g",
+    "touchdown_speed_m_per_s",     "touchdown_vertical_speed_m_per_s",
+    "max_payload_swing_deg",       "max_parachute_swing_deg",
+    "touchdown_rod_sl_m_per_s",    "cluster_load_factor",
+    "cluster_opening_load_factor", "max_opening_load_factor"};
 
 // A table cell as a JSON number when it is one (nan: null), else as text.
 nlohmann::json cell_value(const std::string& cell) {

@@ -59,6 +59,11 @@ struct RunMetrics {
   double peak_total_riser_tension_N = 0.0;
   double t_peak_total_riser_tension_s = 0.0;
   double peak_cluster_load_factor = 1.0;
+  /// The same from the canopies' aerodynamic forces (the inflation loads, without the snatch
+  /// of a riser at line stretch, which in a staggered opening makes the tension factor ~N).
+  double peak_total_aero_force_N = 0.0;
+  double t_peak_total_aero_force_s = 0.0;
+  double peak_cluster_aero_load_factor = 1.0;
   std::vector<CanopyMetrics> canopies;
   long rows = 0;
   Vec3 final_velocity_N = Vec3::Zero();  // payload CG at the last row (touchdown if ground)
@@ -92,12 +97,13 @@ void accumulate_peaks(const system::PrpsModel& model, double t, const system::Wo
     m.canopies.resize(L::kCanopies);
     for (int i = 0; i < L::kCanopies; ++i) m.canopies[i].name = model.leg(i).name;
   }
-  double total_tension = 0.0;
+  double total_tension = 0.0, total_aero = 0.0;
   for (int i = 0; i < L::kCanopies; ++i) {
     CanopyMetrics& c = m.canopies[i];
     const system::CanopyInputs& in = ws.inputs.canopies[i];
     const double tension = ws.riser_tension_N[i], aero = in.aero_force_N.norm();
     total_tension += tension;
+    total_aero += aero;
     const double swing = swing_angle(ws.kin[L::canopy_body(i)].C_N_B);
     peak(t, tension, c.peak_riser_tension_N, c.t_peak_riser_tension_s);
     peak(t, aero, c.peak_aero_force_N, c.t_peak_aero_force_s);
@@ -111,6 +117,7 @@ void accumulate_peaks(const system::PrpsModel& model, double t, const system::Wo
         std::max(m.max_cg_distance_rate_m_per_s, c.max_cg_distance_rate_m_per_s);
   }
   peak(t, total_tension, m.peak_total_riser_tension_N, m.t_peak_total_riser_tension_s);
+  peak(t, total_aero, m.peak_total_aero_force_N, m.t_peak_total_aero_force_s);
   if constexpr (L::kConfluence) {
     peak(t, ws.confluence_tension_N, m.peak_confluence_tension_N, m.t_peak_confluence_tension_s);
   }

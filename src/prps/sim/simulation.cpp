@@ -14,9 +14,9 @@ namespace prps::sim {
 namespace {
 
 // Terminal events at the singularity bands of the Euler angles (see simulate): the payload's
-// Y-Z-X attitude at psi_pay = +-90 deg (Eq. 4) and each canopy's Y-X-Z joint at phi_par = +-90
-// deg (Eq. 6, where Gamma_3 of Eq. 10 loses rank and the mass matrix becomes singular).
-// |cos| below this: within 0.057 deg of 90 deg.
+// Y-Z-X attitude at psi_pay = +-90 deg (Eq. 4) and each canopy joint's middle angle at +-90 deg
+// (phi_par of the paper's Y-X-Z, Eq. 6, where Gamma_3 of Eq. 10 loses rank and the mass matrix
+// becomes singular; psi_par of a cluster's Y-Z-X). |cos| below this: within 0.057 deg of 90 deg.
 constexpr double kSingularityCos = system::PrpsModel::kSingularityCos;
 
 // The inflation stage of each canopy at time t, for failure messages ("fully open" without a
@@ -98,6 +98,9 @@ void finish_metrics(const system::PrpsModel& model, RunMetrics& m) {
   const auto n = static_cast<double>(m.canopies.size());
   if (m.canopies.size() > 1 && m.peak_total_riser_tension_N > 0.0) {
     m.peak_cluster_load_factor = n * m.peak_riser_tension_N / m.peak_total_riser_tension_N;
+  }
+  if (m.canopies.size() > 1 && m.peak_total_aero_force_N > 0.0) {
+    m.peak_cluster_aero_load_factor = n * m.peak_parachute_aero_force_N / m.peak_total_aero_force_N;
   }
   for (std::size_t i = 0; i < m.canopies.size(); ++i) {
     CanopyMetrics& c = m.canopies[i];
@@ -187,7 +190,8 @@ struct NewtonEulerEom {
 
 // The status and message of a run that a terminal event ended.
 template <int NY>
-void terminal_event_status(const IntegrationResult<NY>& r, int q_psi_pay, RunResult& result) {
+void terminal_event_status(const IntegrationResult<NY>& r, int q_psi_pay, bool canopy_twist_last,
+                           RunResult& result) {
   const EventHit<NY>& hit = r.events.back();
   switch (hit.kind) {
     case EventKind::kPayloadSingularity:
@@ -199,10 +203,15 @@ void terminal_event_status(const IntegrationResult<NY>& r, int q_psi_pay, RunRes
       return;
     case EventKind::kCanopySingularity:
       result.status = RunStatus::kSingularity;
+      // The middle angle of the canopy joint: phi_par of the paper's Y-X-Z, psi_par of a
+      // cluster's Y-Z-X (system/cluster_layout.hpp).
       result.message = fmt::format(
-          "parachute joint singularity at t = {:.6f} s ({}): phi_par reached the band "
-          "|cos phi_par| < {} around +-90 deg where the Y-X-Z joint angles (Eq. 6) fail",
-          r.t, hit.name, kSingularityCos);
+          "parachute joint singularity at t = {:.6f} s ({}): {} reached the band "
+          "|cos {}| < {} around +-90 deg where the {} joint angles ({}) fail",
+          r.t, hit.name, canopy_twist_last ? "psi_par" : "phi_par",
+          canopy_twist_last ? "psi_par" : "phi_par", kSingularityCos,
+          canopy_twist_last ? "Y-Z-X" : "Y-X-Z",
+          canopy_twist_last ? "canopy axis at right angles to its riser" : "Eq. 6");
       return;
     case EventKind::kSeparation:
       result.status = RunStatus::kCompleted;
@@ -277,10 +286,10 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
        [](double, const Y& y) { return std::abs(std::cos(y[psi_pay])) - kSingularityCos; }, -1,
        true, EventKind::kPayloadSingularity});
   for (int i = 0; i < L::kCanopies; ++i) {
-    const int phi_par = L::canopy_rotation(i) + 1;
+    const int middle = L::canopy_rotation(i) + 1;  // phi_par (Y-X-Z) or psi_par (Y-Z-X)
     events.push_back(
         {std::string(to_string(EventKind::kCanopySingularity)) + system::canopy_suffix(model, i),
-         [phi_par](double, const Y& y) { return std::abs(std::cos(y[phi_par])) - kSingularityCos; },
+         [middle](double, const Y& y) { return std::abs(std::cos(y[middle])) - kSingularityCos; },
          -1, true, EventKind::kCanopySingularity, i});
   }
 
@@ -337,7 +346,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         }
         break;
       case StopReason::kTerminalEvent:
-        terminal_event_status(r, psi_pay, result);
+        terminal_event_status(r, psi_pay, L::kCanopyTwistLast, result);
         break;
       case StopReason::kMaxSteps:
         result.status = RunStatus::kStepBudget;

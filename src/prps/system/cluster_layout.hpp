@@ -1,7 +1,8 @@
 #pragma once
 // The recovery system as a tree of bodies (CLUSTERS.md section 1): the payload B1 on a free
 // 6-DoF joint, and N legs, each a riser R_i (universal Y-Z joint plus its extension L_i) and a
-// canopy B3_i (spherical Y-X-Z joint at the riser's far end J2_i). Two attachment forms:
+// canopy B3_i (spherical joint at the riser's far end J2_i: Y-X-Z for one canopy as in the paper,
+// Y-Z-X in a cluster, see kCanopySequence). Two attachment forms:
 //   payload:    every leg's riser hangs from its own point r_J1i on B1 (6 + 6N speeds);
 //   confluence: one main riser from B1 to a confluence point, the N legs from its far end
 //               (9 + 6N speeds).
@@ -11,7 +12,7 @@
 // serves every N; nothing is written out per N.
 //
 // Index order (the same index addresses a coordinate and the speed that drives it):
-//   payload rotations 0..2 | [confluence riser rotations] | per leg: riser Y-Z, canopy Y-X-Z |
+//   payload rotations 0..2 | [confluence riser rotations] | per leg: riser Y-Z, canopy (3) |
 //   payload CG translation (3) | [confluence riser length] | per leg: riser length.
 // For N = 1 in the payload form this is the paper's order (Eqs. 7-8, state_layout.hpp), so the
 // paper's model is this template's first instance, not a separate code path.
@@ -54,6 +55,27 @@ struct ClusterLayout {
   static constexpr int kConfluenceExtension = kConfluence ? kTranslation + 3 : -1;
   static constexpr int kFirstLegExtension = kTranslation + (kConfluence ? 4 : 3);
   static constexpr int riser_extension(int leg) { return kFirstLegExtension + leg; }
+  /// The canopy joint's Euler sequence, riser -> canopy. One canopy: the paper's Y-X-Z (Eq. 6),
+  /// whose middle angle phi_par (about the canopy's own axis) fails at +-90 deg. A cluster:
+  /// Y-Z-X, the turn about the canopy's axis last. A cluster's payload yaws under its canopies
+  /// (the legs' attachments are off its axis, wind and contact push sideways) and nothing in the
+  /// model resists the canopies' twist relative to their risers, so with Y-X-Z 5.4 % of the
+  /// Orion-like one-out Monte Carlo runs stopped at 90 deg of twist; with Y-Z-X the singularity
+  /// (middle angle psi_par = +-90 deg) is a canopy axis at right angles to its riser, which
+  /// flight never reaches, and a canopy may twist without limit (docs/model.md).
+  static constexpr bool kCanopyTwistLast = N > 1;
+  static constexpr multibody::EulerSequence kCanopySequence =
+      kCanopyTwistLast ? multibody::EulerSequence{{multibody::Axis::kY, multibody::Axis::kZ,
+                                                   multibody::Axis::kX},
+                                                  3}
+                       : multibody::EulerSequence{
+                             {multibody::Axis::kY, multibody::Axis::kX, multibody::Axis::kZ}, 3};
+  /// Coordinate of leg `leg`'s canopy angle about Y (axis 0: theta_par), X (1: phi_par) or Z
+  /// (2: psi_par), whatever the sequence: initial conditions and names go by axis.
+  static constexpr int canopy_angle(int leg, int axis) {
+    if (axis == 0 || !kCanopyTwistLast) return canopy_rotation(leg) + axis;
+    return canopy_rotation(leg) + (axis == 1 ? 2 : 1);
+  }
   static constexpr int kNu = kFirstLegExtension + N;
   static constexpr int kNq = kNu;
   static constexpr int kNy = kNq + kNu;
@@ -103,10 +125,10 @@ struct ClusterLayout {
     }
     for (int i = 0; i < N; ++i) {
       riser(b[riser_body(i)], riser_rotation(i), riser_extension(i), leg_parent, leg_attachment);
-      // Canopy: spherical joint at J2 = J1 + L X_B2, riser -> canopy by Y, X, Z (Eq. 6); its CG
-      // at Lcm along X_B3 (Eq. 17, set per evaluation).
-      euler_joint(b[canopy_body(i)], {{Axis::kY, Axis::kX, Axis::kZ}, 3}, canopy_rotation(i),
-                  riser_body(i), {riser_extension(i), Axis::kX, 1.0});
+      // Canopy: spherical joint at J2 = J1 + L X_B2, riser -> canopy by kCanopySequence (Eq. 6
+      // for one canopy); its CG at Lcm along X_B3 (Eq. 17, set per evaluation).
+      euler_joint(b[canopy_body(i)], kCanopySequence, canopy_rotation(i), riser_body(i),
+                  {riser_extension(i), Axis::kX, 1.0});
     }
     return b;
   }

@@ -148,7 +148,7 @@ class PrpsModel {
   /// Gravity on body k's own mass (Eq. 26; the apparent mass is not weighed, MODEL.md 3), N.
   const Vec3& weight_N(int k) const { return weight_N_[k]; }
 
-  /// The singularity band of the Euler angles (payload psi_pay, each canopy joint's phi_par):
+  /// The singularity band of the Euler angles (payload psi_pay, each canopy joint's middle angle):
   /// |cos| below this stops a run at a located event (sim/), and an initial state there is
   /// refused (io/).
   static constexpr double kSingularityCos = 1e-3;

@@ -38,7 +38,7 @@ StateNames state_names(const PrpsModel& model) {
     for (int leg = 0; leg < L::kCanopies; ++leg) {
       const std::string s = canopy_suffix(model, leg);
       for (int i = 0; i < 2; ++i) name(L::riser_rotation(leg) + i, kThetaRiser + i, s);
-      for (int i = 0; i < 3; ++i) name(L::canopy_rotation(leg) + i, kThetaPar + i, s);
+      for (int i = 0; i < 3; ++i) name(L::canopy_angle(leg, i), kThetaPar + i, s);
       name(L::riser_extension(leg), kLRiser, s);
     }
     return n;
