@@ -394,6 +394,11 @@ void check_payload_attitude(TableReader& t, double psi_pay_rad) {
   }
 }
 
+// Largest history a scenario may ask for (end_time_s / output_interval_s): 2.7 GB for a
+// four-canopy history's ~170 columns of doubles, a documented cap (docs/scenario.md). The
+// shipped cases write 4e3 to 3e4 rows.
+constexpr double kMaxOutputRows = 2e6;
+
 void read_integrator(TableReader t, sim::IntegratorSettings& s) {
   s.method = t.enum_or("method", sim::Method::kDormandPrince45,
                        {{"rk4", sim::Method::kRk4}, {"dopri45", sim::Method::kDormandPrince45}});
@@ -424,6 +429,25 @@ void read_run(TableReader t, sim::RunSettings& r, const sim::IntegratorSettings&
     t.fail(
         "output_interval_s",
         fmt::format("expected an output interval >= integrator.step_s = {} s", integrator.step_s));
+  }
+  // Refused before any work, so no input runs for minutes or fills the memory unannounced: the
+  // rows the history would hold (each ~170 numbers in a cluster) and the steps of a fixed-step run.
+  const double rows = r.end_time_s / r.output_interval_s;
+  if (rows > kMaxOutputRows) {
+    t.fail("output_interval_s",
+           fmt::format("end_time_s / output_interval_s = {:.3g} rows, above the limit of {:.0e}: "
+                       "give a longer output interval (peaks are taken at every step whatever "
+                       "the interval)",
+                       rows, kMaxOutputRows));
+  }
+  if (integrator.method == sim::Method::kRk4) {
+    const double steps = r.end_time_s / integrator.step_s;
+    if (steps > static_cast<double>(integrator.max_steps)) {
+      t.fail("end_time_s",
+             fmt::format("rk4 needs end_time_s / integrator.step_s = {:.3g} steps, above "
+                         "integrator.max_steps = {}: give a longer step_s or raise max_steps",
+                         steps, integrator.max_steps));
+    }
   }
   t.finish();
 }
@@ -684,6 +708,16 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   read_contact(root, sc);
   read_integrator(root.table_or_empty("integrator"), sc.integrator);
   read_run(root.table("run"), sc.run, sc.integrator);
+  // A run that stops at the ground cannot start there or below it (it would fly underground until
+  // something else stopped it).
+  const system::LayoutId layout{static_cast<int>(sc.params.legs.size()), sc.params.attachment};
+  const int x0 = system::dispatch_layout(layout, [](auto l) { return decltype(l)::kTranslation; });
+  if (sc.run.stop_at_ground && !(sc.q0[x0] > 0.0)) {
+    root.table("initial").fail(
+        "x0_m", fmt::format("expected the payload CG above the ground (x0_m > 0) when "
+                            "run.stop_at_ground = true, got {} m",
+                            sc.q0[x0]));
+  }
   root.finish();
   return sc;
 }
