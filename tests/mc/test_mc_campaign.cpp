@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include <fmt/format.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "prps/io/toml_reader.hpp"
@@ -207,6 +208,27 @@ TEST(McCampaign, OutputIntervalOverrideAndClusterOutcomes) {
   EXPECT_THAT(error_of_text("[campaign]\nscenario = \"short_descent.toml\"\nruns = 1\n"
                             "master_seed = 7\noutput_interval_s = -1\n"),
               ::testing::HasSubstr("output_interval_s"));
+}
+
+// Usage errors exit 2 with CLI11's message (not its codes 101-120), and the options that would
+// waste the machine or the user's time are refused: -j far above the cores, --max-runs < 1,
+// --resume on a folder without a campaign.
+TEST(McCampaign, UsageErrorsExitTwo) {
+  const fs::path dir = fresh_dir("usage");
+  const auto exit_code = [&](const std::string& args) {
+    const std::string cmd = fmt::format("'{}' {} > /dev/null 2>&1", PRPS_CLI_PATH, args);
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const std::string campaign = "'" + kData + "/campaign.toml'";
+  EXPECT_EQ(exit_code("run '" + (dir / "missing.toml").string() + "'"), 2);
+  EXPECT_EQ(exit_code("run --no-such-option x.toml"), 2);
+  EXPECT_EQ(exit_code("mc " + campaign + " -j 100000000 -o '" + dir.string() + "'"), 2);
+  EXPECT_EQ(exit_code("mc " + campaign + " --max-runs -1 -o '" + dir.string() + "'"), 2);
+  EXPECT_EQ(exit_code("mc " + campaign + " --resume --no-plot -o '" + dir.string() + "'"), 2);
+  EXPECT_FALSE(fs::exists(dir / kRunsFile));
+  EXPECT_EQ(exit_code("--version"), 0);
+  fs::remove_all(dir);
 }
 
 TEST(McCampaign, ReplayedRunEqualsItsCampaignRow) {

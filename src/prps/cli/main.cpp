@@ -2,9 +2,11 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "mc_command.hpp"
 #include "mpi/process_group.hpp"
@@ -178,11 +180,16 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   mc->add_option("-o,--output", mc_args.out_dir, "Output folder (created if missing)")
       ->capture_default_str();
-  mc->add_option("-j,--jobs", mc_args.threads, "Threads (0: all cores)")->capture_default_str();
+  // More threads than 16 per core only cost memory and start-up (each holds a workspace).
+  const int max_threads = 16 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  mc->add_option("-j,--jobs", mc_args.threads, "Threads (0: all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, max_threads));
   mc->add_option("--only", mc_args.only,
                  "Replay run K alone: its row in DIR/run_K.csv, its history in DIR/run_K/");
   mc->add_option("--max-runs", mc_args.max_runs,
-                 "Stop after this many new runs, keeping them in runs.partial.csv (as Ctrl-C)");
+                 "Stop after this many new runs, keeping them in runs.partial.csv (as Ctrl-C)")
+      ->check(CLI::Range(1L, 100'000'000L));
   mc->add_option("--runs", mc_args.runs,
                  "Number of runs in place of the campaign file's (run i is the same run)")
       ->check(CLI::Range(1L, 100'000'000L));
@@ -209,7 +216,13 @@ int run_cli(int argc, char** argv) {
   struct EndGroup {
     ~EndGroup() { prps::cli::end_process_group(); }
   } end_group;
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Help and --version exit 0; every usage error (an unknown option, a bad value, a missing
+    // file) is an input error, exit 2 (docs/cli.md), not CLI11's own codes 101-120.
+    return app.exit(e) == 0 ? kOk : kInputError;
+  }
   try {
     if (*mc) {
       mc_args.plot = !mc_no_plot;

@@ -61,6 +61,11 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
   // What is already done: the partial table when resuming (a finished table means all of it).
   std::vector<RunRecord> records;
   if (o.resume) {
+    if (!fs::exists(partial) && !fs::exists(runs)) {
+      throw io::ScenarioError(fmt::format(
+          "--resume: '{}' holds no campaign to continue (no {} or {}); run without --resume",
+          o.out_dir, kPartialFile, kRunsFile));
+    }
     records = read_table(c, fs::exists(partial) ? partial : runs);
   }
   std::set<long> done;
