@@ -1,7 +1,8 @@
 #include "editable_scenario.hpp"
 
-#include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -14,12 +15,11 @@ EditableScenario::EditableScenario(std::string text, std::string name)
     : text_(std::move(text)), name_(std::move(name)) {}
 
 EditableScenario EditableScenario::load(const std::string& path) {
-  // The CLI's reader first, so a missing file or a syntax error reads exactly as in `prps run`.
-  (void)io::parse_toml_file(path);
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  EditableScenario sc(text.str(), path);
+  // The CLI's bounded reader, so a missing file, a FIFO, /dev/zero or a syntax error reads exactly
+  // as in `prps run`.
+  std::string text = io::read_input_file(path);
+  (void)io::parse_toml_text(text, path);
+  EditableScenario sc(std::move(text), path);
   sc.rebuild({});
   return sc;
 }

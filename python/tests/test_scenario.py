@@ -161,3 +161,17 @@ def test_copies_are_independent():
     for other in (sc.copy(), copy.copy(sc), copy.deepcopy(sc)):
         other["riser.stiffness_N_per_m"] = 3e6
         assert sc["riser.stiffness_N_per_m"] == 1e7
+
+
+def test_load_refuses_devices_and_fifos_at_once(tmp_path):
+    # /dev/zero once grew the process to 24 GB; a FIFO blocked forever (issue 17).
+    import os
+    import time
+    start = time.monotonic()
+    with pytest.raises(prps.ScenarioError, match="not a regular file"):
+        prps.Scenario.load("/dev/zero")
+    fifo = tmp_path / "pipe.toml"
+    os.mkfifo(fifo)
+    with pytest.raises(prps.ScenarioError, match="not a regular file"):
+        prps.Scenario.load(str(fifo))
+    assert time.monotonic() - start < 1.0

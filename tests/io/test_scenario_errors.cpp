@@ -1,11 +1,18 @@
 // Bad scenario files are rejected with a message naming the file, the line, the key and what
 // was expected (issue 2, item 5). Table-driven: each case edits the shipped vacuum_check.toml.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "prps/io/scenario.hpp"
+#include "prps/io/toml_reader.hpp"
 
 namespace prps::io {
 namespace {
@@ -191,6 +198,36 @@ TEST(Scenario, VacuumCheckLoadsWithTheDocumentedValues) {
   EXPECT_DOUBLE_EQ(sc.u0[system::kX0], -60.0);
   EXPECT_EQ(sc.integrator.method, sim::Method::kDormandPrince45);
   EXPECT_DOUBLE_EQ(sc.run.end_time_s, 100.0);
+}
+
+// Inputs that would block or exhaust the reader are refused from stat() alone (issue 17): a
+// device that never ends, a FIFO nobody writes, a folder, a file above the size limit.
+TEST(Scenario, NonRegularAndHugeFilesAreRefusedWithoutReading) {
+  const auto message = [](const std::string& file) {
+    try {
+      (void)load_scenario(file);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message("/dev/zero"), ::testing::HasSubstr("/dev/zero: cannot read scenario: not a "
+                                                         "regular file"));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / fmt::format("prps_reader_{}", ::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "pipe.toml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THAT(message(fifo), ::testing::HasSubstr("not a regular file"));
+  EXPECT_THAT(message(dir.string()), ::testing::HasSubstr("not a regular file"));
+  const std::string huge = (dir / "huge.toml").string();
+  {
+    std::ofstream out(huge, std::ios::binary);
+    out.seekp(static_cast<std::streamoff>(kMaxInputFileBytes));
+    out.put('\n');
+  }
+  EXPECT_THAT(message(huge), ::testing::HasSubstr("above the limit of 16 MB"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Scenario, MissingFileIsReportedByName) {

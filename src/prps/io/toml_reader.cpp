@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include <fmt/format.h>
 #include <Eigen/Eigenvalues>
@@ -367,16 +371,35 @@ toml::table parse_toml_text(std::string_view text, const std::string& name) {
   }
 }
 
-toml::table parse_toml_file(const std::string& file) {
-  try {
-    return toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    if (e.source().begin.line == 0) {
-      throw ScenarioError(fmt::format("{}: cannot read scenario: {}", file, e.description()));
-    }
-    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", file, e.source().begin.line,
-                                    e.source().begin.column, e.description()));
+std::string read_input_file(const std::string& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) {
+    throw ScenarioError(fmt::format("{}: cannot read scenario: no such file", file));
   }
+  // Only a regular file: a FIFO would block the reader forever and a device (/dev/zero) never
+  // ends. stat() does neither.
+  if (!fs::is_regular_file(status)) {
+    throw ScenarioError(fmt::format(
+        "{}: cannot read scenario: not a regular file (a folder, FIFO or device)", file));
+  }
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec || size > kMaxInputFileBytes) {
+    throw ScenarioError(fmt::format("{}: cannot read scenario: {} bytes, above the limit of {} MB",
+                                    file, size, kMaxInputFileBytes >> 20));
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot read scenario: cannot open it", file));
+  // Read at most the limit (and one byte more), whatever the file grows to meanwhile.
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
+toml::table parse_toml_file(const std::string& file) {
+  return parse_toml_text(read_input_file(file), file);
 }
 
 }  // namespace prps::io

@@ -2,6 +2,7 @@
 // Strict, located reading of TOML tables: every value is checked for type and range, every
 // error names the file, the line, the key path and what was expected, and keys nobody read are
 // rejected (with a "did you mean" suggestion for near misses).
+#include <cstdint>
 #include <initializer_list>
 #include <limits>
 #include <optional>
@@ -114,6 +115,11 @@ class TableReader {
 };
 
 /// Parses a TOML document, turning syntax errors into located ScenarioErrors.
+/// Largest scenario, campaign or wind-profile file read (the shipped scenarios are < 10 kB).
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{16} << 20;
+/// The text of an input file, read with bounds: a regular file of at most kMaxInputFileBytes,
+/// else a ScenarioError naming it (no FIFO can block and no device can fill the memory).
+std::string read_input_file(const std::string& file);
 toml::table parse_toml_file(const std::string& file);
 toml::table parse_toml_text(std::string_view text, const std::string& name);
 
