@@ -345,5 +345,21 @@ TEST(PrpsDynamics, DerivativesOfANonFiniteStateAreNaN) {
   }
 }
 
+// A run that blows up (RK4 far beyond the stiff riser's stability limit) stops as diverged and
+// its message names the state quantity, not only its index (issue 17).
+TEST(PrpsDynamics, DivergenceNamesTheQuantity) {
+  io::Scenario sc = vacuum_check();
+  sc.params.legs[0].riser.stiffness_N_per_m = 1e12;
+  sc.integrator.method = sim::Method::kRk4;
+  sc.integrator.step_s = 0.02;
+  sc.run.output_interval_s = 0.02;
+  sc.run.end_time_s = 20.0;
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  ASSERT_EQ(r.status, sim::RunStatus::kDiverged) << r.message;
+  EXPECT_NE(r.message.find("non-finite"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("(the state's "), std::string::npos) << r.message;
+}
+
 }  // namespace
 }  // namespace prps::system

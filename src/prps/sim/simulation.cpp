@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "prps/newton_euler/newton_euler.hpp"
+#include "prps/system/state_names.hpp"
 
 namespace prps::sim {
 
@@ -352,8 +353,17 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         result.status = RunStatus::kStepBudget;
         break;
       case StopReason::kStepTooSmall:
+        result.status = RunStatus::kDiverged;
+        break;
       case StopReason::kNonFinite:
         result.status = RunStatus::kDiverged;
+        // Name the quantity: y = [q; u], so component i is a coordinate or a speed.
+        if (r.nonfinite_component >= 0 && r.nonfinite_component < NY) {
+          const system::StateNames names = system::state_names(model);
+          const int i = r.nonfinite_component;
+          result.message += fmt::format(" (the state's {} {})", i < NQ ? "coordinate" : "speed",
+                                        i < NQ ? names.q[i] : names.u[i - NQ]);
+        }
         break;
     }
   } catch (const system::DynamicsError& e) {
