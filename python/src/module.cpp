@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -124,7 +125,14 @@ sim::StateVector state_vector(
         what, n, what, fmt::join(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()), ", ")));
   }
   sim::StateVector v(n);
-  for (py::ssize_t i = 0; i < n; ++i) v[i] = a.at(i);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    v[i] = a.at(i);
+    // A NaN in gives NaN out everywhere, silently: refuse it, naming the entry.
+    if (!std::isfinite(v[i])) {
+      throw py::value_error(fmt::format("{}: entry {} ({}) is {}, expected a finite number", what,
+                                        i, names[static_cast<std::size_t>(i)], v[i]));
+    }
+  }
   return v;
 }
 
@@ -139,6 +147,7 @@ py::array_t<double> named_array(const nlohmann::json& obj, const std::vector<std
 py::dict eom(const EditableScenario& scenario,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& q,
              const py::array_t<double, py::array::c_style | py::array::forcecast>& u, double t) {
+  if (!std::isfinite(t)) throw py::value_error(fmt::format("t is {}, expected a finite time", t));
   const system::PrpsModel model(scenario.spec().params);
   const system::StateNames names = system::state_names(model);
   const sim::StateVector qv = state_vector(q, names.q, "q");

@@ -87,3 +87,27 @@ def test_eom_singularity_raises():
     q[1] = np.pi / 2  # psi_pay = 90 deg
     with pytest.raises(prps.DynamicsError):
         prps.eom(prps.Scenario.load("scenarios/vacuum_check.toml"), q, U)
+
+
+def test_eom_refuses_non_finite_and_bad_states(tmp_path):
+    # issue 17: NaN in, NaN out used to pass silently; --time nan treated the canopy as open.
+    sc = prps.Scenario.load("scenarios/srb_validation.toml")
+    for bad_q, bad_u, t in ((np.where(np.arange(12) == 3, np.nan, Q), U, 0.0),
+                            (Q, np.where(np.arange(12) == 8, np.inf, U), 0.0),
+                            (Q, U, float("nan"))):
+        with pytest.raises(ValueError, match="finite"):
+            prps.eom(sc, bad_q, bad_u, t=t)
+    path = "scenarios/srb_validation.toml"
+    state = tmp_path / "state.json"
+    state.write_text(json.dumps({"q": dict(zip(sc.q_names, Q.tolist())),
+                                 "u": dict(zip(sc.u_names, U.tolist()))}))
+    proc = run_cli("eom", path, "--state", state, "--time", "nan")
+    assert proc.returncode == 2 and "finite" in proc.stderr
+    short = dict(zip(sc.q_names, Q.tolist()), L_riser=0.0)
+    state.write_text(json.dumps({"q": short, "u": dict(zip(sc.u_names, U.tolist()))}))
+    proc = run_cli("eom", path, "--state", state)
+    assert proc.returncode == 2 and "q.L_riser" in proc.stderr and "> 0 m" in proc.stderr
+    text = json.dumps({"q": dict(zip(sc.q_names, Q.tolist())), "u": dict(zip(sc.u_names, U.tolist()))})
+    state.write_text(text[:-1] + ', "u": {}}')
+    proc = run_cli("eom", path, "--state", state)
+    assert proc.returncode == 2 and "'u' is given twice" in proc.stderr

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -150,7 +151,16 @@ int run_cli(int argc, char** argv) {
                   "State file {\"q\": {name: value}, \"u\": {name: value}} in SI units")
       ->required()
       ->check(CLI::ExistingFile);
-  eom->add_option("--time", t, "Time t [s]")->capture_default_str();
+  eom->add_option("--time", t, "Time t [s]")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            // CLI::Range lets NaN through (every comparison with it is false).
+            char* end = nullptr;
+            const double v = std::strtod(value.c_str(), &end);
+            return std::isfinite(v) ? std::string() : std::string("expected a finite time in s");
+          },
+          "FINITE"));
 
   bool no_plot = false;
   CLI::App* compare = app.add_subcommand(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -75,15 +76,35 @@ StateInput state_from_json(const nlohmann::json& j, const std::string& name,
   StateInput s;
   s.q = read_named(j.at("q"), names.q, "q", name);
   s.u = read_named(j.at("u"), names.u, "u", name);
+  // A riser's length is a distance between its ends: the riser model divides by it.
+  for (std::size_t i = 0; i < names.q.size(); ++i) {
+    const double v = s.q[static_cast<Eigen::Index>(i)];
+    if (names.q[i].rfind("L_riser", 0) == 0 && !(v > 0.0)) {
+      throw ScenarioError(fmt::format("{}: key 'q.{}': expected a riser length > 0 m, got {}", name,
+                                      names.q[i], v));
+    }
+  }
   return s;
 }
 
 StateInput read_state_json(const std::string& file, const system::StateNames& names) {
-  std::ifstream in(file);
-  if (!in) throw ScenarioError(fmt::format("{}: cannot read state file", file));
+  // The scenario's bounded reader (a regular file of at most 16 MB: no FIFO or device).
+  const std::string text = read_input_file(file);
+  // JSON allows a key twice and nlohmann keeps the last: refuse it, as TOML does.
+  std::vector<std::set<std::string>> keys;
+  const auto no_duplicates = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second) {
+      throw ScenarioError(
+          fmt::format("{}: key '{}' is given twice", file, parsed.get<std::string>()));
+    }
+    return true;
+  };
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text, no_duplicates);
   } catch (const nlohmann::json::parse_error& e) {
     throw ScenarioError(fmt::format("{}: JSON syntax error: {}", file, e.what()));
   }
