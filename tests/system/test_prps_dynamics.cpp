@@ -261,7 +261,7 @@ TEST(PrpsDynamics, RunIntoTheParachuteJointSingularityStopsWithItsStatus) {
   EXPECT_EQ(r.status, sim::RunStatus::kSingularity) << r.message;
   EXPECT_NE(r.message.find("parachute joint singularity"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("phi_par"), std::string::npos);
-  EXPECT_NE(r.message.find("[stage: fully open]"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("[stage: full_open]"), std::string::npos) << r.message;
   EXPECT_NEAR(std::abs(std::cos(r.q_final[kPhiPar])), 1e-3, 1e-9);
   EXPECT_GT(r.history.rows(), 0u);
 }

@@ -17,8 +17,10 @@ namespace {
 
 void read_wind(TableReader t, system::EnvironmentParams& env) {
   if (!t.has("altitude_m") && !t.has("east_m_per_s") && !t.has("north_m_per_s")) {
-    t.finish();
-    return;
+    // An empty [environment.wind] is a profile left unwritten, not calm air (docs/scenario.md).
+    t.fail("",
+           "an empty wind table: give altitude_m, east_m_per_s and north_m_per_s, or remove "
+           "the table for calm air");
   }
   const std::vector<double> h = t.numbers("altitude_m", "m", 1, 10000);
   const std::vector<double> east = t.numbers("east_m_per_s", "m/s", h.size(), h.size());
@@ -55,7 +57,7 @@ void read_environment(TableReader t, system::EnvironmentParams& env) {
   }
   env.launch_azimuth_rad =
       kDegToRad * t.number_or("launch_azimuth_deg", 0.0, "deg", Range::closed(-360.0, 360.0));
-  read_wind(t.table_or_empty("wind"), env);
+  if (t.has("wind")) read_wind(t.table("wind"), env);
   t.finish();
 }
 

@@ -20,15 +20,16 @@ namespace {
 // becomes singular; psi_par of a cluster's Y-Z-X). |cos| below this: within 0.057 deg of 90 deg.
 constexpr double kSingularityCos = system::PrpsModel::kSingularityCos;
 
-// The inflation stage of each canopy at time t, for failure messages ("fully open" without a
+// The inflation stage of each canopy at time t, for failure messages ("full_open" without a
 // schedule).
 std::string stage_at(const system::PrpsModel& model, double t) {
   std::string out;
   for (int i = 0; i < model.canopies(); ++i) {
     if (!out.empty()) out += ", ";
     if (model.canopies() > 1) out += model.leg(i).name + ": ";
-    out += model.inflation(i) ? models::to_string(model.inflation(i)->evaluate(t).stage)
-                              : "fully open";
+    // One vocabulary: the stage names of the events and the history (models::to_string).
+    out += models::to_string(model.inflation(i) ? model.inflation(i)->evaluate(t).stage
+                                                : models::InflationStage::kFullOpen);
   }
   return out;
 }
