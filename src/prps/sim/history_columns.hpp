@@ -21,6 +21,12 @@ namespace prps::sim {
 /// ISA standard sea-level density, the reference of the rate of descent ROD_SL [kg/m^3].
 inline constexpr double kStandardSeaLevelDensity = 1.225;
 
+/// Rate of descent at standard sea level, ROD_SL = V sqrt(rho / 1.225) (CLUSTERS.md 5, Ray: CPAS
+/// rate of descent), from the rate of descent V and the density where it is flown [m/s].
+inline double rate_of_descent_sl(double rate_of_descent_m_per_s, double density_kg_per_m3) {
+  return rate_of_descent_m_per_s * std::sqrt(density_kg_per_m3 / kStandardSeaLevelDensity);
+}
+
 /// East and north components of a horizontal N vector (Y_N, Z_N at azimuth psi_L; MODEL.md 1).
 inline std::array<double, 2> east_north(const Vec3& v_N, double azimuth_rad) {
   const double c = std::cos(azimuth_rad), s = std::sin(azimuth_rad);
@@ -265,8 +271,8 @@ const std::vector<ColumnSpec<L>>& column_specs() {
        [](const R& r, int, int) { return -r.y[L::kNq + L::kTranslation]; }},
       {"rate_of_descent_sl", "m/s", S::kSystem,
        [](const R& r, int, int) {
-         return -r.y[L::kNq + L::kTranslation] *
-                std::sqrt(r.ws.inputs.density_payload_kg_per_m3 / kStandardSeaLevelDensity);
+         return rate_of_descent_sl(-r.y[L::kNq + L::kTranslation],
+                                   r.ws.inputs.density_payload_kg_per_m3);
        }},
       // Cluster quantities (CLUSTERS.md section 5): load share s_i = T_i / sum T, the cluster
       // load factor k_N = N max s_i, fly-out angles, contact count and smallest gap.

@@ -68,9 +68,7 @@ struct RunMetrics {
   long rows = 0;
   Vec3 final_velocity_N = Vec3::Zero();  // payload CG at the last row (touchdown if ground)
   Vec3 final_position_N = Vec3::Zero();
-  /// Rate of descent at the last row and its standard-sea-level value V sqrt(rho / 1.225)
-  /// (CLUSTERS.md 5) [m/s].
-  double final_rate_of_descent_m_per_s = 0.0;
+  /// Rate of descent at the last row at standard sea level (rate_of_descent_sl) [m/s].
   double final_rate_of_descent_sl_m_per_s = 0.0;
   double final_east_m = 0.0, final_north_m = 0.0;  // landing point from the launch point
 };
@@ -148,10 +146,8 @@ void accumulate_metrics(const system::PrpsModel& model, double t, const Vec<L::k
   ++m.rows;
   m.final_velocity_N = y.template segment<3>(L::kNq + L::kTranslation);
   m.final_position_N = y.template segment<3>(L::kTranslation);
-  m.final_rate_of_descent_m_per_s = -m.final_velocity_N.x();
   m.final_rate_of_descent_sl_m_per_s =
-      m.final_rate_of_descent_m_per_s *
-      std::sqrt(ws.inputs.density_payload_kg_per_m3 / kStandardSeaLevelDensity);
+      rate_of_descent_sl(-m.final_velocity_N.x(), ws.inputs.density_payload_kg_per_m3);
   const auto en = east_north(m.final_position_N, model.params().environment.launch_azimuth_rad);
   m.final_east_m = en[0];
   m.final_north_m = en[1];

@@ -97,13 +97,13 @@ const char* to_string(EventKind kind) {
 }
 
 void finish_metrics(const system::PrpsModel& model, RunMetrics& m) {
-  const auto n = static_cast<double>(m.canopies.size());
-  if (m.canopies.size() > 1 && m.peak_total_riser_tension_N > 0.0) {
-    m.peak_cluster_load_factor = n * m.peak_riser_tension_N / m.peak_total_riser_tension_N;
-  }
-  if (m.canopies.size() > 1 && m.peak_total_aero_force_N > 0.0) {
-    m.peak_cluster_aero_load_factor = n * m.peak_parachute_aero_force_N / m.peak_total_aero_force_N;
-  }
+  // N max_i(peak_i) / peak(sum_i): 1 for one canopy or while nothing has loaded.
+  const auto cluster_factor = [n = m.canopies.size()](double largest_peak, double peak_of_sum) {
+    return n > 1 && peak_of_sum > 0.0 ? static_cast<double>(n) * largest_peak / peak_of_sum : 1.0;
+  };
+  m.peak_cluster_load_factor = cluster_factor(m.peak_riser_tension_N, m.peak_total_riser_tension_N);
+  m.peak_cluster_aero_load_factor =
+      cluster_factor(m.peak_parachute_aero_force_N, m.peak_total_aero_force_N);
   for (std::size_t i = 0; i < m.canopies.size(); ++i) {
     CanopyMetrics& c = m.canopies[i];
     const auto& aero = model.leg(static_cast<int>(i)).parachute.aero;
