@@ -46,25 +46,63 @@ struct Result {
   std::size_t rows() const { return columns.empty() ? 0 : data.size() / columns.size(); }
 };
 
+// Lets Ctrl-C stop a simulation that runs with the GIL released: every 0.1 s of wall time (read
+// every 1024 steps) it takes the GIL back briefly and asks Python whether a signal arrived.
+class SignalWatcher : public sim::RunWatcher {
+ public:
+  bool proceed(double, double, long steps) override {
+    if (steps % 1024 != 0) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_check_ < std::chrono::milliseconds(100)) return true;
+    last_check_ = now;
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return true;
+    // The KeyboardInterrupt (or a handler's own exception) is raised after the run, with the
+    // partial result attached; keep it until then.
+    error_ = std::make_unique<py::error_already_set>();
+    return false;
+  }
+  std::unique_ptr<py::error_already_set> error_;
+
+ private:
+  std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
+};
+
+// prps.SimulationInterrupted, created in the module's init; a handle that is never released, so
+// nothing touches it after the interpreter has finalised.
+py::handle g_interrupted_type;
+
 std::unique_ptr<Result> run_simulation(const EditableScenario& scenario) {
   auto r = std::make_unique<Result>();
   // A copy under the GIL: another Python thread may edit the scenario while this one runs.
   r->scenario = scenario.spec();
+  for (const std::string& w : r->scenario.warnings) {
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
+  }
+  SignalWatcher watcher;
   {
     py::gil_scoped_release release;
     const io::Scenario& sc = r->scenario;
     const system::PrpsModel model(sc.params);
-    r->run = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    r->run = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &watcher);
     const sim::TimeHistory& h = r->run.history;
     const std::size_t n = h.columns().size();
-    std::vector<double> scale(n);
-    for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t j = 0; j < n; ++j)
       r->columns.push_back(io::output_column_name(h.columns()[j]));
-      scale[j] = io::output_column_scale(h.columns()[j]);
-    }
+    const std::vector<double> scale = io::output_column_scales(h.columns());
     // The same products history_csv prints, so the arrays equal the CSV's numbers bit for bit.
     r->data = h.data();
     for (std::size_t k = 0; k < r->data.size(); ++k) r->data[k] *= scale[k % n];
+  }
+  if (watcher.error_) {
+    if (!watcher.error_->matches(PyExc_KeyboardInterrupt)) throw std::move(*watcher.error_);
+    // KeyboardInterrupt: raised as prps.SimulationInterrupted (a KeyboardInterrupt) that
+    // carries the partial result, status "interrupted".
+    const std::string message = r->run.message;
+    py::object exc = g_interrupted_type(message);
+    exc.attr("result") = py::cast(std::move(r));
+    PyErr_SetObject(g_interrupted_type.ptr(), exc.ptr());
+    throw py::error_already_set();
   }
   return r;
 }
@@ -239,6 +277,13 @@ PYBIND11_MODULE(_core, m) {
 
   py::register_exception<io::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
   py::register_exception<system::DynamicsError>(m, "DynamicsError", PyExc_RuntimeError);
+  g_interrupted_type = PyErr_NewExceptionWithDoc(
+      "prps._core.SimulationInterrupted",
+      "Ctrl-C (KeyboardInterrupt) during prps.simulate; .result holds the run up to then "
+      "(status 'interrupted').",
+      PyExc_KeyboardInterrupt, nullptr);
+  if (!g_interrupted_type) throw py::error_already_set();
+  m.attr("SimulationInterrupted") = py::reinterpret_borrow<py::object>(g_interrupted_type);
 
   py::class_<EditableScenario>(m, "Scenario", R"doc(
 A scenario (docs/scenario.md), validated exactly as `prps run` validates it.
@@ -359,7 +404,8 @@ q_final and u_final are in SI (rad, rad/s, m, m/s) like summary["final"].)doc")
       .def("__len__", &Result::rows, "Number of output rows")
       .def_property_readonly(
           "status", [](const Result& r) { return std::string(sim::to_string(r.run.status)); },
-          "completed, ground, diverged, singularity or step_budget")
+          "completed, ground, diverged, singularity, step_budget, wall_time_budget, stalled or "
+          "interrupted (the partial result of prps.SimulationInterrupted)")
       .def_property_readonly(
           "ok",
           [](const Result& r) {
@@ -406,7 +452,9 @@ q_final and u_final are in SI (rad, rad/s, m, m/s) like summary["final"].)doc")
   m.def("simulate", &run_simulation, py::arg("scenario"), R"doc(
 Simulates the scenario as `prps run` does (same numbers, bit for bit) and returns a Result.
 A diverging or singular run is not an exception: Result.status says what happened. The GIL is
-released while the simulation runs.)doc");
+released while the simulation runs; Ctrl-C stops it within ~0.1 s and raises
+prps.SimulationInterrupted (a KeyboardInterrupt) whose .result keeps the run so far. Keys that have
+no effect (a DP45 tolerance with rk4) give a UserWarning.)doc");
 
   m.def("eom", &eom, py::arg("scenario"), py::arg("q"), py::arg("u"), py::arg("t") = 0.0, R"doc(
 The equations of motion at one state: what `prps eom` prints, as a dict. q and u are 12 values

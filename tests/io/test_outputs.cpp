@@ -16,6 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "prps/io/output_files.hpp"
+#include "prps/io/scenario.hpp"
+#include "prps/sim/simulation.hpp"
+#include "prps/system/prps_model.hpp"
 
 namespace prps::io {
 namespace {
@@ -90,6 +93,39 @@ TEST_F(OutputsTest, SameScenarioTwiceGivesByteIdenticalOutputs) {
   }
   EXPECT_EQ(read_file(dir_ / "a" / "summary.json").find("wall_time"), std::string::npos);
   EXPECT_TRUE(temporaries(dir_ / "a").empty());
+}
+
+// `prps run` streams its rows to history.csv.partial as they are computed and renames it at the
+// end: the file is byte for byte the table of the library's run.
+TEST_F(OutputsTest, StreamedHistoryEqualsTheLibrarysTable) {
+  const fs::path scenario = fs::path(PRPS_SOURCE_DIR) / "scenarios" / "vacuum_check.toml";
+  ASSERT_EQ(prps_run(scenario, dir_ / "a"), 0) << read_file(dir_ / "a.log");
+  const Scenario sc = load_scenario(scenario.string());
+  const system::PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_TRUE(read_file(dir_ / "a" / "history.csv") == history_csv(r.history));
+  EXPECT_FALSE(fs::exists(dir_ / "a" / "history.csv.partial"));
+}
+
+// DP45 settings given to rk4 have no effect: each is a located warning, not silence.
+TEST_F(OutputsTest, Rk4WithToleranceKeysWarnsNamingEachKey) {
+  std::string text = read_file(fs::path(PRPS_SOURCE_DIR) / "scenarios" / "vacuum_check.toml");
+  const std::string dp45 = "method = \"dopri45\"";
+  ASSERT_NE(text.find(dp45), std::string::npos);
+  text.replace(text.find(dp45), dp45.size(), "method = \"rk4\"\nstep_s = 1e-3");
+  const fs::path variant = dir_ / "variant.toml";
+  std::ofstream(variant, std::ios::binary) << text;
+  const Scenario sc = load_scenario(variant.string());
+  ASSERT_EQ(sc.warnings.size(), 3u);  // vacuum_check gives rel_tol, abs_tol and max_step_s
+  EXPECT_NE(sc.warnings[0].find("variant.toml:"), std::string::npos) << sc.warnings[0];
+  EXPECT_NE(sc.warnings[0].find("integrator.rel_tol"), std::string::npos) << sc.warnings[0];
+  EXPECT_NE(sc.warnings[2].find("integrator.max_step_s"), std::string::npos) << sc.warnings[2];
+  const std::string cmd = fmt::format("'{}' check '{}' > '{}' 2>&1", PRPS_CLI_PATH,
+                                      variant.string(), (dir_ / "check.log").string());
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_NE(read_file(dir_ / "check.log").find("warning: "), std::string::npos);
+  // The DP45 default has nothing to warn about.
+  EXPECT_TRUE(load_scenario(vacuum_variant(dir_, "").string()).warnings.empty());
 }
 
 TEST_F(OutputsTest, AtomicWriteReplacesTheFileAndLeavesNoTemporary) {

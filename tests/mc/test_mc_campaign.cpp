@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "file_support.hpp"
 #include "prps/io/toml_reader.hpp"
 #include "prps/mc/campaign_run.hpp"
 #include "prps/mc/progress.hpp"
@@ -26,21 +27,17 @@ namespace prps::mc {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
 
 const std::string kData = std::string(PRPS_SOURCE_DIR) + "/tests/mc/data";
 
 std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::read_file(p);
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / fmt::format("prps_mc_{}_{}", name, ::getpid());
-  fs::remove_all(d);
-  return d;
+  return test::fresh_dir("prps_mc", name);
 }
 
 // A campaign over the short test scenario with the given [[dispersion]] text.
@@ -300,6 +297,87 @@ TEST(McCampaign, StopFlagKeepsTheFinishedRuns) {
   EXPECT_EQ(rep.finished, 5);
   const std::string partial = read(fs::path(o.out_dir) / kPartialFile);
   EXPECT_EQ(std::count(partial.begin(), partial.end(), '\n'), 6);
+  fs::remove_all(o.out_dir);
+}
+
+// runs.partial.csv is trusted only as far as its checksums go: an edited row, a duplicated one
+// and a torn last line (a kill while it was written) are each found, the first two named.
+TEST(McCampaign, EditedDuplicatedOrTornPartialRowsAreFound) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  CampaignRunOptions o;
+  o.out_dir = fresh_dir("integrity").string();
+  o.threads = 1;
+  o.max_runs = 4;
+  ASSERT_FALSE(run_campaign(c, o).complete);
+  const fs::path partial = fs::path(o.out_dir) / kPartialFile;
+  const std::string good = read(partial);
+  std::vector<std::string> rows;
+  {
+    std::istringstream in(good);
+    for (std::string line; std::getline(in, line);) rows.push_back(line + "\n");
+  }
+  ASSERT_EQ(rows.size(), 5u);
+  EXPECT_THAT(rows[0], HasSubstr(",row_checksum\n"));
+  const auto resume_error = [&](const std::string& text) {
+    std::ofstream(partial, std::ios::binary) << text;
+    CampaignRunOptions r = o;
+    r.resume = true;
+    try {
+      (void)run_campaign(c, r);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // A status edited from the run's own to another: line 3 (run 1).
+  std::string edited = rows[2];
+  const std::size_t at = edited.find(",completed,");
+  ASSERT_NE(at, std::string::npos) << edited;
+  edited.replace(at, 11, ",diverged,");
+  EXPECT_THAT(resume_error(rows[0] + rows[1] + edited + rows[3] + rows[4]),
+              AllOf(HasSubstr(kPartialFile + std::string(":3")), HasSubstr("checksum")));
+  // A row pasted twice: named with both lines.
+  EXPECT_THAT(resume_error(rows[0] + rows[1] + rows[2] + rows[1] + rows[3]),
+              AllOf(HasSubstr(":4"), HasSubstr("run 0 appears twice (also on line 2)")));
+  // Torn: the last row cut in the middle; that run is computed again and the campaign ends as an
+  // uninterrupted one would.
+  const std::string torn = rows[0] + rows[1] + rows[2] + rows[3] + rows[4].substr(0, 30);
+  std::ofstream(partial, std::ios::binary) << torn;
+  CampaignRunOptions r = o;
+  r.resume = true;
+  r.max_runs.reset();
+  const CampaignRunReport rep = run_campaign(c, r);
+  EXPECT_TRUE(rep.complete);
+  EXPECT_EQ(rep.new_runs, c.runs - 3);
+  ASSERT_EQ(rep.notes.size(), 1u);
+  EXPECT_THAT(rep.notes[0], HasSubstr("unfinished last line"));
+  CampaignRunOptions whole;
+  whole.out_dir = fresh_dir("integrity_whole").string();
+  ASSERT_TRUE(run_campaign(c, whole).complete);
+  EXPECT_EQ(read(fs::path(o.out_dir) / kRunsFile), read(fs::path(whole.out_dir) / kRunsFile));
+  fs::remove_all(o.out_dir);
+  fs::remove_all(whole.out_dir);
+}
+
+// Each finished run reaches runs.partial.csv at once (a kill keeps it), in finishing order.
+TEST(McCampaign, FinishedRunsAreStreamedToThePartialTable) {
+  const Campaign c = load_campaign(kData + "/campaign.toml");
+  std::atomic<bool> stop{false};
+  CampaignRunOptions o;
+  o.out_dir = fresh_dir("stream").string();
+  o.threads = 1;
+  o.stop = &stop;
+  const fs::path partial = fs::path(o.out_dir) / kPartialFile;
+  long seen_rows = -1;
+  o.progress = [&](long done, long) {
+    if (done == 3) {
+      const std::string text = read(partial);
+      seen_rows = static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1;
+      stop.store(true);
+    }
+  };
+  (void)run_campaign(c, o);
+  EXPECT_EQ(seen_rows, 3);
   fs::remove_all(o.out_dir);
 }
 

@@ -277,6 +277,65 @@ TEST(PrpsDynamics, WallClockBudgetStopsTheRun) {
   EXPECT_GE(r.history.rows(), 1u);
 }
 
+// The stall rule: a system that does not descend (here: no gravity, at rest) stops after
+// stall_time_s of simulated time with its own status; without stop_at_ground it flies on.
+TEST(PrpsDynamics, StallRuleStopsARunThatDoesNotDescend) {
+  io::Scenario sc = vacuum_check();
+  sc.params.environment.gravity_m_per_s2 = 0.0;
+  sc.u0.setZero();
+  sc.run.stall_time_s = 5.0;
+  sc.run.end_time_s = 50.0;
+  const PrpsModel model(sc.params);
+  sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_EQ(r.status, sim::RunStatus::kStalled) << r.message;
+  EXPECT_STREQ(sim::to_string(r.status), "stalled");
+  EXPECT_NEAR(r.t_final_s, 5.0, 0.1);
+  EXPECT_NE(r.message.find("no descent for 5 s"), std::string::npos) << r.message;
+  EXPECT_EQ(r.history.at(r.history.rows() - 1, 0), r.t_final_s);
+  sc.run.stall_time_s = 0.0;  // off
+  r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+}
+
+// ... and a run whose steps have collapsed (mean over 1e5 accepted steps below min_mean_step_s).
+TEST(PrpsDynamics, StallRuleStopsARunWhoseStepsCollapsed) {
+  io::Scenario sc = vacuum_check();
+  sc.integrator.method = sim::Method::kRk4;
+  sc.integrator.step_s = 1e-4;
+  sc.run.end_time_s = 20.0;
+  sc.run.output_interval_s = 0.1;
+  sc.run.min_mean_step_s = 2e-4;  // above the fixed step: the first window trips it
+  const PrpsModel model(sc.params);
+  const sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+  EXPECT_EQ(r.status, sim::RunStatus::kStalled) << r.message;
+  EXPECT_EQ(r.steps, sim::RunSettings::kStallStepWindow);
+  EXPECT_NE(r.message.find("min_mean_step_s"), std::string::npos) << r.message;
+}
+
+// A watcher sees every row as recorded and can stop the run, which keeps what it computed.
+TEST(PrpsDynamics, WatcherSeesEveryRowAndCanInterrupt) {
+  struct Recorder : sim::RunWatcher {
+    std::size_t width = 0;
+    std::vector<double> rows;
+    long stop_after = -1;
+    void columns(const std::vector<sim::Column>& c) override { width = c.size(); }
+    void row(const double* v) override { rows.insert(rows.end(), v, v + width); }
+    bool proceed(double, double, long steps) override { return steps != stop_after; }
+  };
+  const io::Scenario sc = vacuum_check();
+  const PrpsModel model(sc.params);
+  Recorder all;
+  sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &all);
+  EXPECT_EQ(all.rows, r.history.data());
+  Recorder stopper;
+  stopper.stop_after = 500;
+  r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &stopper);
+  EXPECT_EQ(r.status, sim::RunStatus::kInterrupted) << r.message;
+  EXPECT_EQ(r.steps, 500);
+  EXPECT_EQ(stopper.rows, r.history.data());
+  EXPECT_EQ(r.history.at(r.history.rows() - 1, 0), r.t_final_s);
+}
+
 // The integrator's lean evaluation (Fill::kDynamics: no per-source table, upper triangle of M)
 // computes the same equations of motion bit for bit as the full one, with every load source on:
 // the end-to-end scenario (aerodynamics, wake, canopy model, inflation, deployment) at states

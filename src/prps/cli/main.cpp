@@ -13,10 +13,13 @@
 #include "mpi/process_group.hpp"
 #include "prps/io/compare_outputs.hpp"
 #include "prps/io/eom_report.hpp"
+#include "prps/io/history_stream.hpp"
 #include "prps/io/output_files.hpp"
 #include "prps/io/scenario.hpp"
 #include "prps/sim/simulation.hpp"
 #include "report_command.hpp"
+#include "run_watcher.hpp"
+#include "stop_signals.hpp"
 
 namespace {
 
@@ -29,6 +32,8 @@ enum ExitCode : int {
   kSingularity = 4,
   kStepBudget = 5,
   kWallTimeBudget = 6,
+  kStalled = 7,
+  // 130 / 143: interrupted by SIGINT / SIGTERM (128 + the signal), with the outputs written.
 };
 
 int exit_code(prps::sim::RunStatus s) {
@@ -44,19 +49,41 @@ int exit_code(prps::sim::RunStatus s) {
       return kStepBudget;
     case prps::sim::RunStatus::kWallTimeBudget:
       return kWallTimeBudget;
+    case prps::sim::RunStatus::kStalled:
+      return kStalled;
+    case prps::sim::RunStatus::kInterrupted:
+      return prps::cli::StopSignals::exit_code();
   }
   return kInternalError;
 }
 
+void print_warnings(const prps::io::Scenario& sc) {
+  for (const std::string& w : sc.warnings) std::cerr << "warning: " << w << "\n";
+}
+
 int run_command(const std::string& scenario_file, const std::string& out_dir, bool wall_time) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  print_warnings(sc);
   const prps::system::PrpsModel model(sc.params);
-  const prps::sim::RunResult r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
-  std::filesystem::create_directories(out_dir);
+  // The folder is made and the history opened before any work: an unwritable -o costs nothing.
+  prps::io::ensure_output_folder(out_dir);
   const std::string csv = (std::filesystem::path(out_dir) / "history.csv").string();
   const std::string json = (std::filesystem::path(out_dir) / "summary.json").string();
-  prps::io::write_file_atomically(csv, prps::io::history_csv(r.history));
-  prps::io::write_file_atomically(json, prps::io::run_summary(sc, r, wall_time).dump(2) + "\n");
+  prps::io::HistoryStream stream(csv);
+  prps::sim::RunResult r;
+  {
+    const prps::cli::StopSignals signals;
+    prps::cli::CliRunWatcher watcher(stream, sc.run.end_time_s, stderr);
+    r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &watcher);
+    watcher.finish();
+    constexpr std::string_view kInterrupted = "interrupted";
+    if (r.status == prps::sim::RunStatus::kInterrupted && r.message.starts_with(kInterrupted)) {
+      r.message.insert(kInterrupted.size(), fmt::format(" by {}", prps::cli::StopSignals::name()));
+    }
+    // The history and the summary are written even when a second signal is on its way.
+    stream.finish();
+    prps::io::write_file_atomically(json, prps::io::run_summary(sc, r, wall_time).dump(2) + "\n");
+  }
   std::cout << fmt::format("{}: {} at t = {:.4f} s ({} steps, {} rejected, {:.3f} s wall)\n{}\n",
                            sc.name, prps::sim::to_string(r.status), r.t_final_s, r.steps,
                            r.rejected_steps, r.wall_time_s, r.message);
@@ -79,7 +106,9 @@ std::filesystem::path plot_script(const char* argv0) {
 int compare_command(const std::string& scenario_file, const std::string& out_dir, bool plot,
                     const char* argv0) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  print_warnings(sc);
   const prps::system::PrpsModel model(sc.params);
+  prps::io::ensure_output_folder(out_dir);
   const prps::sim::Comparison c =
       prps::sim::compare_formulations(model, sc.q0, sc.u0, sc.integrator, sc.run);
   prps::io::write_comparison(out_dir, sc, c);
@@ -111,6 +140,7 @@ int compare_command(const std::string& scenario_file, const std::string& out_dir
 
 int eom_command(const std::string& scenario_file, const std::string& state_file, double t) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  print_warnings(sc);
   const prps::system::PrpsModel model(sc.params);
   const prps::io::StateInput state =
       prps::io::read_state_json(state_file, prps::system::state_names(model));
@@ -244,10 +274,14 @@ int run_cli(int argc, char** argv) {
     if (*compare) return compare_command(scenario, out_dir, !no_plot, argv[0]);
     if (*check) {
       const prps::io::Scenario sc = prps::io::load_scenario(scenario);
+      print_warnings(sc);
       std::cout << fmt::format("{}: scenario '{}' is valid\n", scenario, sc.name);
       return kOk;
     }
   } catch (const prps::io::ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kInputError;
+  } catch (const prps::io::OutputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kInputError;
   } catch (const prps::system::DynamicsError& e) {

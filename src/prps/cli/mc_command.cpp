@@ -1,7 +1,5 @@
 #include "mc_command.hpp"
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,19 +11,13 @@
 #include "prps/io/output_files.hpp"
 #include "prps/mc/campaign_run.hpp"
 #include "prps/mc/progress.hpp"
+#include "stop_signals.hpp"
 
 namespace prps::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// Set by SIGINT; the only global, because a signal handler can reach nothing else.
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void on_sigint(int) {
-  g_interrupted.store(true);
-}
 
 // tools/plot_mc.py next to the working folder or the installed tree (bin/../tools).
 fs::path plot_script(const char* argv0) {
@@ -50,6 +42,7 @@ int replay_one(const mc::Campaign& c, long index, const std::string& out_dir) {
   const mc::RunRecord rec = mc::run_one(c, index, &result, &sc);
   const std::string table = mc::csv_header(c) + mc::csv_row(c, rec);
   const fs::path dir(out_dir);
+  io::ensure_output_folder(out_dir);
   fs::create_directories(dir / fmt::format("run_{}", index));
   const std::string csv = (dir / fmt::format("run_{}.csv", index)).string();
   io::write_file_atomically(csv, table);
@@ -82,7 +75,7 @@ int mc_command(const McArgs& args, const ProcessGroup& group, const char* argv0)
   o.threads = args.threads > 0 ? args.threads : std::max(1, cores / group.size);
   o.resume = args.resume;
   o.max_runs = args.max_runs;
-  o.stop = &g_interrupted;
+  o.stop = &StopSignals::requested();
   o.rank = group.rank;
   o.ranks = group.size;
   o.gather = group.gather;
@@ -90,11 +83,14 @@ int mc_command(const McArgs& args, const ProcessGroup& group, const char* argv0)
   // Rank 0 draws for its own share; the others stay quiet so the line is not garbled.
   if (group.rank == 0)
     o.progress = [&progress](long done, long total) { progress.update(done, total); };
-  std::signal(SIGINT, on_sigint);
-  const mc::CampaignRunReport r = mc::run_campaign(c, o);
-  std::signal(SIGINT, SIG_DFL);
+  mc::CampaignRunReport r;
+  {
+    const StopSignals signals;  // SIGINT, SIGTERM: no new run starts, the table is written
+    r = mc::run_campaign(c, o);
+  }
   progress.finish();
   if (group.rank != 0) return 0;
+  for (const std::string& note : r.notes) std::cerr << "note: " << note << "\n";
 
   std::string counts;
   for (const auto& [status, n] : r.status_counts) counts += fmt::format(" {} {},", status, n);
@@ -105,7 +101,7 @@ int mc_command(const McArgs& args, const ProcessGroup& group, const char* argv0)
   if (!r.complete) {
     std::cout << fmt::format("stopped early; continue with: prps mc {} -o {} --resume\n",
                              args.campaign, args.out_dir);
-    return g_interrupted.load() ? 130 : 0;
+    return StopSignals::requested().load() ? StopSignals::exit_code() : 0;
   }
   if (args.plot) {
     // The plots are a convenience: a missing script or matplotlib is reported, not an error.

@@ -1,8 +1,10 @@
 #include "prps/io/output_files.hpp"
 
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -20,6 +22,26 @@ nlohmann::json finite_or_null(double v) {
 }
 
 }  // namespace
+
+void ensure_output_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    throw OutputError(fmt::format("cannot create the output folder '{}': {}", dir, ec.message()));
+  }
+  if (!std::filesystem::is_directory(dir)) {
+    throw OutputError(fmt::format("the output path '{}' exists and is not a folder", dir));
+  }
+  const std::string probe =
+      (std::filesystem::path(dir) / fmt::format(".prps-write-check.{}", ::getpid())).string();
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) {
+    throw OutputError(
+        fmt::format("the output folder '{}' is not writable: {}", dir, std::strerror(errno)));
+  }
+  std::fclose(f);
+  std::remove(probe.c_str());
+}
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = fmt::format("{}.tmp.{}", path, ::getpid());
@@ -60,23 +82,39 @@ std::string output_column_name(const sim::Column& c) {
   return unit.empty() ? c.name : fmt::format("{}_{}", c.name, unit);
 }
 
+std::string history_csv_header(const std::vector<sim::Column>& columns) {
+  std::string out;
+  for (std::size_t j = 0; j < columns.size(); ++j) {
+    if (j) out += ',';
+    out += output_column_name(columns[j]);
+  }
+  out += '\n';
+  return out;
+}
+
+std::vector<double> output_column_scales(const std::vector<sim::Column>& columns) {
+  std::vector<double> scale(columns.size());
+  for (std::size_t j = 0; j < columns.size(); ++j) scale[j] = output_column_scale(columns[j]);
+  return scale;
+}
+
+void append_history_csv_row(std::string& out, const double* values,
+                            const std::vector<double>& scales) {
+  for (std::size_t j = 0; j < scales.size(); ++j) {
+    if (j) out += ',';
+    fmt::format_to(std::back_inserter(out), "{:.17g}", values[j] * scales[j]);
+  }
+  out += '\n';
+}
+
 std::string history_csv(const sim::TimeHistory& history) {
   const auto& cols = history.columns();
   std::string out;
   out.reserve((history.rows() + 1) * cols.size() * 24);
-  for (std::size_t j = 0; j < cols.size(); ++j) {
-    if (j) out += ',';
-    out += output_column_name(cols[j]);
-  }
-  out += '\n';
-  std::vector<double> scale(cols.size());
-  for (std::size_t j = 0; j < cols.size(); ++j) scale[j] = output_column_scale(cols[j]);
+  out += history_csv_header(cols);
+  const std::vector<double> scales = output_column_scales(cols);
   for (std::size_t i = 0; i < history.rows(); ++i) {
-    for (std::size_t j = 0; j < cols.size(); ++j) {
-      if (j) out += ',';
-      fmt::format_to(std::back_inserter(out), "{:.17g}", history.at(i, j) * scale[j]);
-    }
-    out += '\n';
+    append_history_csv_row(out, &history.data()[i * cols.size()], scales);
   }
   return out;
 }

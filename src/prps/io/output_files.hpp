@@ -1,6 +1,8 @@
 #pragma once
 // Output files: the CSV time history, the JSON run summary, and the atomic write both use.
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -8,6 +10,17 @@
 #include "prps/sim/simulation.hpp"
 
 namespace prps::io {
+
+/// An output folder or file that cannot be written; found before anything is computed where
+/// possible (ensure_output_folder). The CLI reports it as an input error (exit 2).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Creates `dir` (and its parents) and checks a file can be created in it; throws OutputError
+/// naming the folder and the system's reason otherwise.
+void ensure_output_folder(const std::string& dir);
 
 /// Writes `content` to `path` through a temporary file in the same folder and a rename, so an
 /// interrupted run never leaves a complete-looking file. Throws std::runtime_error on failure.
@@ -21,6 +34,12 @@ double output_column_scale(const sim::Column& c);
 
 /// The time history as CSV text (round-trip precision, so outputs are bit-reproducible).
 std::string history_csv(const sim::TimeHistory& history);
+/// Its parts, shared with the streamed history (io/history_stream.hpp): the header line, the
+/// output_column_scale of each column, and one row (SI values) appended to `out`.
+std::string history_csv_header(const std::vector<sim::Column>& columns);
+std::vector<double> output_column_scales(const std::vector<sim::Column>& columns);
+void append_history_csv_row(std::string& out, const double* values,
+                            const std::vector<double>& scales);
 
 /// The run summary: scenario, status, final state, extrema of every column, run statistics and
 /// events. `include_wall_time` = false omits the only non-deterministic field.

@@ -401,7 +401,8 @@ void check_payload_attitude(TableReader& t, double psi_pay_rad) {
 // shipped cases write 4e3 to 3e4 rows.
 constexpr double kMaxOutputRows = 2e6;
 
-void read_integrator(TableReader t, sim::IntegratorSettings& s) {
+void read_integrator(TableReader t, sim::IntegratorSettings& s,
+                     std::vector<std::string>& warnings) {
   s.method = t.enum_or("method", sim::Method::kDormandPrince45,
                        {{"rk4", sim::Method::kRk4}, {"dopri45", sim::Method::kDormandPrince45}});
   s.step_s = t.number_or("step_s", s.method == sim::Method::kRk4 ? 1e-3 : 0.0, "s",
@@ -413,6 +414,15 @@ void read_integrator(TableReader t, sim::IntegratorSettings& s) {
   s.max_steps = t.integer_or("max_steps", 10'000'000, 1, 2'000'000'000);
   if (s.min_step_s > s.max_step_s) {
     t.fail("min_step_s", fmt::format("expected min_step_s <= max_step_s = {} s", s.max_step_s));
+  }
+  // Warned, not refused: a scenario switched to rk4 (e.g. from Python) keeps its DP45 settings.
+  if (s.method == sim::Method::kRk4) {
+    for (const char* key : {"rel_tol", "abs_tol", "min_step_s", "max_step_s"}) {
+      if (t.has(key)) {
+        warnings.push_back(
+            t.located(key, "applies to method = \"dopri45\" only; ignored by rk4 (fixed step_s)"));
+      }
+    }
   }
   t.finish();
 }
@@ -427,6 +437,8 @@ void read_run(TableReader t, sim::RunSettings& r, const sim::IntegratorSettings&
   if (t.has("wall_time_limit_s")) {
     r.wall_time_limit_s = t.number("wall_time_limit_s", "s", Range::positive());
   }
+  r.stall_time_s = t.number_or("stall_time_s", r.stall_time_s, "s", Range::non_negative());
+  r.min_mean_step_s = t.number_or("min_mean_step_s", r.min_mean_step_s, "s", Range::non_negative());
   if (integrator.method == sim::Method::kRk4 && r.output_interval_s < integrator.step_s) {
     t.fail(
         "output_interval_s",
@@ -708,7 +720,7 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   read_aero_options(root.table_or_empty("aero"), sc.params.aero);
   read_wake(root.table_or_empty("wake"), sc.params.aero);
   read_contact(root, sc);
-  read_integrator(root.table_or_empty("integrator"), sc.integrator);
+  read_integrator(root.table_or_empty("integrator"), sc.integrator, sc.warnings);
   read_run(root.table("run"), sc.run, sc.integrator);
   // A run that stops at the ground cannot start there or below it (it would fly underground until
   // something else stopped it).

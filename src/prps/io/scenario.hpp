@@ -3,6 +3,7 @@
 // sections for a cluster), the environment, the initial state, the
 // integrator and the run/output settings, read from TOML and validated (docs/scenario.md).
 #include <string>
+#include <vector>
 
 #include "prps/io/toml_reader.hpp"
 #include "prps/sim/integrator.hpp"
@@ -20,6 +21,9 @@ struct Scenario {
   sim::StateVector u0;
   sim::IntegratorSettings integrator;
   sim::RunSettings run;
+  /// Located notes about keys that were read but have no effect (e.g. a DP45 tolerance given to
+  /// rk4); the CLI prints them, Python issues a UserWarning.
+  std::vector<std::string> warnings;
 };
 
 /// Reads and validates a scenario file; throws ScenarioError with a located message.

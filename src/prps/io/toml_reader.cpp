@@ -65,9 +65,13 @@ std::string TableReader::location(const toml::node* node) const {
   return fmt::format("{}:{}:{}", file_, src.begin.line, src.begin.column);
 }
 
-void TableReader::fail(std::string_view key, const std::string& what) const {
+std::string TableReader::located(std::string_view key, const std::string& what) const {
   const toml::node* node = key.empty() ? nullptr : table_->get(key);
-  throw ScenarioError(fmt::format("{}: key '{}': {}", location(node), key_path(key), what));
+  return fmt::format("{}: key '{}': {}", location(node), key_path(key), what);
+}
+
+void TableReader::fail(std::string_view key, const std::string& what) const {
+  throw ScenarioError(located(key, what));
 }
 
 bool TableReader::has(std::string_view key) const {

@@ -94,6 +94,8 @@ class TableReader {
 
   /// A located error about `key` of this table (or about the table itself when key is empty).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+  /// The message fail() throws, for a warning.
+  std::string located(std::string_view key, const std::string& what) const;
   const std::string& path() const { return path_; }
   const std::string& file() const { return file_; }
 

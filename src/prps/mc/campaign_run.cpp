@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "prps/io/output_files.hpp"
+#include "prps/mc/partial_table.hpp"
 
 namespace prps::mc {
 
@@ -60,14 +61,23 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
 
   // What is already done: the partial table when resuming (a finished table means all of it).
   std::vector<RunRecord> records;
+  CampaignRunReport report;
   if (o.resume) {
     if (!fs::exists(partial) && !fs::exists(runs)) {
       throw io::ScenarioError(fmt::format(
           "--resume: '{}' holds no campaign to continue (no {} or {}); run without --resume",
           o.out_dir, kPartialFile, kRunsFile));
     }
-    records = read_table(c, fs::exists(partial) ? partial : runs);
+    if (fs::exists(partial)) {
+      PartialTable table = read_partial_table(c, partial);
+      records = std::move(table.records);
+      report.notes = std::move(table.notes);
+    } else {
+      records = read_table(c, runs);
+    }
   }
+  // Before any run: the folder exists and takes files (an unwritable -o costs nothing).
+  io::ensure_output_folder(o.out_dir);
   std::set<long> done;
   for (const RunRecord& r : records) done.insert(r.sample.index);
   std::vector<long> pending;
@@ -89,7 +99,17 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
   ex.threads = o.threads;
   ex.stop = o.stop;
   ex.progress = o.progress;
-  std::vector<RunRecord> fresh = run_many(c, mine, ex);
+  std::vector<RunRecord> fresh;
+  {
+    // Rank 0 streams its finished runs to the partial table (other ranks' rows meet it at the
+    // end); the table written below replaces it.
+    std::optional<PartialTableWriter> stream;
+    if (o.rank == 0 && !pending.empty()) {
+      stream.emplace(c, partial, records);
+      ex.on_record = [&stream](const RunRecord& r) { stream->append(r); };
+    }
+    fresh = run_many(c, mine, ex);
+  }
   if (o.ranks > 1) {
     std::string rows;
     for (const RunRecord& r : fresh) rows += csv_row(c, r);
@@ -98,7 +118,6 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
     fresh = parse_rows(c, all);
   }
 
-  CampaignRunReport report;
   report.total = c.runs;
   report.new_runs = static_cast<long>(fresh.size());
   for (RunRecord& r : fresh) records.push_back(std::move(r));
@@ -108,9 +127,10 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
   report.complete = !budget_cut && report.finished == c.runs;
   for (const RunRecord& r : records) ++report.status_counts[r.status];
 
-  fs::create_directories(dir);
   if (!report.complete) {
-    io::write_file_atomically(partial, table_text(c, records));
+    std::string text = partial_header(c);
+    for (const RunRecord& r : records) text += partial_row(c, r);
+    io::write_file_atomically(partial, text);
     report.written.push_back(partial);
     return report;
   }

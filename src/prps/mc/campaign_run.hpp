@@ -36,6 +36,7 @@ struct CampaignRunReport {
   bool complete = false;
   std::map<std::string, long> status_counts;
   std::vector<std::string> written;  // files, on rank 0
+  std::vector<std::string> notes;    // about the table resumed from (e.g. a torn last line)
 };
 
 CampaignRunReport run_campaign(const Campaign& campaign, const CampaignRunOptions& options);

@@ -160,6 +160,7 @@ std::vector<RunRecord> run_many(const Campaign& campaign, const std::vector<long
       if (k >= limit) return;
       RunRecord rec = run_one(campaign, indices[static_cast<std::size_t>(k)]);
       const std::lock_guard<std::mutex> lock(done_mutex);
+      if (options.on_record) options.on_record(rec);
       slots[static_cast<std::size_t>(k)] = std::move(rec);
       ++finished;
       if (options.progress) options.progress(finished, limit);

@@ -65,6 +65,8 @@ struct ExecuteOptions {
   const std::atomic<bool>* stop = nullptr;
   /// Called after each finished run with (finished, total) under a lock, from worker threads.
   std::function<void(long, long)> progress;
+  /// Called with each finished run's record under the same lock, before `progress`.
+  std::function<void(const RunRecord&)> on_record;
 };
 
 /// Runs `indices` on `threads` threads; returns the finished records sorted by run index.

@@ -54,7 +54,7 @@ enum class StopReason {
   kMaxSteps,       ///< settings.max_steps attempted steps
   kStepTooSmall,   ///< the DP45 controller wanted a step below min_step_s (or below round-off)
   kNonFinite,      ///< NaN/Inf in the state or derivative; t, y are the last finite state
-  kObserverStop    ///< the observer returned false; t, y are those it was given
+  kObserverStop    ///< the observer or on_step returned false; t, y are those it was given
 };
 
 /// Outcome of integrate().
@@ -353,6 +353,25 @@ bool step_budget_spent(long attempted, const IntegratorSettings& s, double t,
   return true;
 }
 
+// Calls on_step after an accepted step the run goes on from; when it returns false (a bool
+// on_step), the run ends there with kObserverStop and the observer's final call at (t, y).
+template <int N, class OnStep, class Monitor>
+bool step_accepted(OnStep& on_step, Monitor& monitor, double t, const Vec<N>& y,
+                   IntegrationResult<N>& result) {
+  if constexpr (std::is_void_v<decltype(on_step(t, y))>) {
+    on_step(t, y);
+    return true;
+  } else {
+    if (static_cast<bool>(on_step(t, y))) return true;
+    result.reason = StopReason::kObserverStop;
+    result.message = "stopped after the step to t = " + format_time(t) + " s";
+    result.t = t;
+    result.y = y;
+    monitor.finish(t, y);
+    return false;
+  }
+}
+
 // Classical RK4 at a fixed step, shortened to land exactly on grid points and t_end.
 template <int N, class Rhs, class Monitor, class OnStep>
 void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings& s,
@@ -387,8 +406,8 @@ void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings&
     auto interp = [&](double tq, Vec<N>& out) {
       hermite_interpolate(y, k1, y_new, k_new, h, (tq - t) / h, out);
     };
-    const bool stop = monitor.after_step(t, t_new, y_new, interp);
-    if (!stop) on_step(t_new, y_new);
+    const bool stop = monitor.after_step(t, t_new, y_new, interp) ||
+                      !step_accepted(on_step, monitor, t_new, y_new, result);
     t = t_new;
     y = y_new;
     k1 = k_new;
@@ -455,8 +474,8 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
         }
         ws.dense.eval((tq - t) / h, out);
       };
-      const bool stop = monitor.after_step(t, t_new, ws.y_new, interp);
-      if (!stop) on_step(t_new, ws.y_new);
+      const bool stop = monitor.after_step(t, t_new, ws.y_new, interp) ||
+                        !step_accepted(on_step, monitor, t_new, ws.y_new, result);
       const double factor = controller.factor(err);
       t = t_new;
       y = ws.y_new;
@@ -488,10 +507,11 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
 ///  - observer: bool(double t, const Vec<N>& y) (or void); called at t0, at every grid time
 ///    t0 + k output_interval_s < t_end exactly (0 = no grid), at each event hit and at the final
 ///    time; returning false stops the run with kObserverStop.
-///  - on_step: void(double t, const Vec<N>& y), called after every accepted step that the run
-///    goes on from (after its events and grid points), when the last right-side evaluation was
-///    exactly rhs(t, y): both methods end a step with the derivative at the new point (RK4's
-///    Hermite slope, DP45's FSAL stage), so per-step quantities cost no extra evaluation.
+///  - on_step: void or bool(double t, const Vec<N>& y), called after every accepted step that
+///    the run goes on from (after its events and grid points), when the last right-side
+///    evaluation was exactly rhs(t, y): both methods end a step with the derivative at the new
+///    point (RK4's Hermite slope, DP45's FSAL stage), so per-step quantities cost no extra
+///    evaluation. Returning false ends the run there with kObserverStop (the observer sees t).
 /// Throws std::invalid_argument on invalid settings; never allocates per step.
 template <int N, class Rhs, class Observer, class OnStep>
 IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,

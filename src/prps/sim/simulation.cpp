@@ -50,6 +50,10 @@ const char* to_string(RunStatus status) {
       return "step_budget";
     case RunStatus::kWallTimeBudget:
       return "wall_time_budget";
+    case RunStatus::kStalled:
+      return "stalled";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -227,10 +231,54 @@ void terminal_event_status(const IntegrationResult<NY>& r, int q_psi_pay, bool c
   }
 }
 
+// The stall rule of RunSettings, fed the payload CG altitude after every accepted step.
+class StallRule {
+ public:
+  explicit StallRule(const RunSettings& run, double x0_start)
+      : run_(run), lowest_m_(x0_start), window_start_s_(0.0) {}
+
+  /// False, with the message set, once the run has stalled.
+  bool accept(double t_s, double x0_m, long steps) {
+    // 1 m: a run that only creeps down by millimetres while it tumbles is not descending.
+    if (x0_m < lowest_m_ - 1.0) {
+      lowest_m_ = x0_m;
+      t_lowest_s_ = t_s;
+    }
+    if (run_.stop_at_ground && run_.stall_time_s > 0.0 && t_s - t_lowest_s_ > run_.stall_time_s) {
+      message_ = fmt::format(
+          "stalled at t = {:.6f} s: no descent for {} s ([run] stall_time_s): the payload CG has "
+          "stayed above {:.3f} m - 1 m, its lowest altitude since t = {:.3f} s",
+          t_s, run_.stall_time_s, lowest_m_, t_lowest_s_);
+      return false;
+    }
+    if (steps % RunSettings::kStallStepWindow == 0) {
+      const double mean_step_s =
+          (t_s - window_start_s_) / static_cast<double>(RunSettings::kStallStepWindow);
+      window_start_s_ = t_s;
+      if (mean_step_s < run_.min_mean_step_s) {
+        message_ = fmt::format(
+            "stalled at t = {:.6f} s: the last {} accepted steps averaged {:.3g} s, below "
+            "[run] min_mean_step_s = {:.3g} s (the step size has collapsed)",
+            t_s, RunSettings::kStallStepWindow, mean_step_s, run_.min_mean_step_s);
+        return false;
+      }
+    }
+    return true;
+  }
+  const std::string& message() const { return message_; }
+
+ private:
+  const RunSettings& run_;
+  double lowest_m_;
+  double t_lowest_s_ = 0.0;
+  double window_start_s_;
+  std::string message_;
+};
+
 template <class L, class Eom>
 RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
                         const StateVector& u0, const IntegratorSettings& integrator,
-                        const RunSettings& run) {
+                        const RunSettings& run, RunWatcher* watcher) {
   constexpr int NY = L::kNy, NQ = L::kNq, NU = L::kNu;
   using Y = Vec<NY>;
   const auto start = std::chrono::steady_clock::now();
@@ -239,6 +287,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   const std::size_t expected_rows =
       static_cast<std::size_t>(std::min(run.end_time_s / run.output_interval_s, 1e6)) + 2;
   if (run.record_history) result.history.reserve_rows(expected_rows);
+  if (watcher) watcher->columns(result.history.columns());
 
   Eom stages;   // integrator stages
   Eom outputs;  // output rows: evaluated separately so stage values never leak in
@@ -254,6 +303,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
       const system::Energy e = outputs.energy(model, y);
       fill_row<L>(RowContext<L>{model, t, y, ws_output, e}, row);
       result.history.append(row.data());
+      if (watcher) watcher->row(row.data());
     }
     accumulate_metrics<L>(model, t, y, ws_output, result.metrics);
     last_output_t = t;
@@ -303,10 +353,23 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   };
   result.q_final = q0;
   result.u_final = u0;
+  StallRule stall(run, y0[x0]);
+  long accepted = 0;
+  bool stalled = false, interrupted = false;
   try {
     // Peaks at every accepted step, from the stage evaluation the integrator made there.
-    auto on_step = [&](double t, const Y&) {
+    auto on_step = [&](double t, const Y& y) {
       accumulate_peaks<L>(model, t, stages.last(), result.metrics);
+      ++accepted;
+      if (!stall.accept(t, y[x0], accepted)) {
+        stalled = true;
+        return false;
+      }
+      if (watcher && !watcher->proceed(t, y[x0], accepted)) {
+        interrupted = true;
+        return false;
+      }
+      return true;
     };
     const IntegrationResult<NY> r = integrate(rhs, 0.0, y0, run.end_time_s, integrator, events,
                                               run.output_interval_s, observer, on_step);
@@ -341,10 +404,17 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         result.status = RunStatus::kCompleted;
         break;
       case StopReason::kObserverStop:
-        result.status = wall_time_exceeded ? RunStatus::kWallTimeBudget : RunStatus::kCompleted;
+        result.status = RunStatus::kCompleted;
         if (wall_time_exceeded) {
+          result.status = RunStatus::kWallTimeBudget;
           result.message = fmt::format("wall-clock budget of {} s used up at t = {:.6f} s",
                                        *run.wall_time_limit_s, r.t);
+        } else if (stalled) {
+          result.status = RunStatus::kStalled;
+          result.message = stall.message();
+        } else if (interrupted) {
+          result.status = RunStatus::kInterrupted;
+          result.message = fmt::format("interrupted at t = {:.6f} s", r.t);
         }
         break;
       case StopReason::kTerminalEvent:
@@ -393,7 +463,8 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
 }  // namespace
 
 RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const StateVector& u0,
-                   const IntegratorSettings& integrator, const RunSettings& run) {
+                   const IntegratorSettings& integrator, const RunSettings& run,
+                   RunWatcher* watcher) {
   return system::dispatch_layout(model.layout(), [&](auto layout) {
     using L = decltype(layout);
     if (q0.size() != L::kNq || u0.size() != L::kNu) {
@@ -403,13 +474,13 @@ RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const 
     }
     if (run.formulation == Formulation::kNewtonEuler) {
       if constexpr (std::is_same_v<L, system::PaperLayout>) {
-        return simulate_with<L, NewtonEulerEom>(model, q0, u0, integrator, run);
+        return simulate_with<L, NewtonEulerEom>(model, q0, u0, integrator, run, watcher);
       } else {
         throw std::invalid_argument(
             "the Newton-Euler formulation covers the one-canopy system in the payload form only");
       }
     }
-    return simulate_with<L, KaneEom<L>>(model, q0, u0, integrator, run);
+    return simulate_with<L, KaneEom<L>>(model, q0, u0, integrator, run, watcher);
   });
 }
 

@@ -31,10 +31,41 @@ struct RunSettings {
   /// Stop with kWallTimeBudget once the run has used this much wall-clock time (checked at the
   /// output times); unset: no limit. A safeguard for campaigns, not a deterministic stop.
   std::optional<double> wall_time_limit_s = std::nullopt;
+  /// Stall rule (docs/cli.md), deterministic: with stop_at_ground, a run whose payload CG has
+  /// not descended 1 m below its lowest altitude for this long stops with kStalled (an upside-
+  /// down start tumbled at ~680 m for 270 s); 0 turns the rule off.
+  double stall_time_s = 60.0;
+  /// ... and a run whose accepted steps over the last kStallStepWindow steps average below this
+  /// stops with kStalled (its step size has collapsed: minutes of wall time for no descent).
+  double min_mean_step_s = 1e-7;
+  static constexpr long kStallStepWindow = 100'000;
+};
+
+/// Watches a run as it flies, on the simulating thread: the CLI streams the history to disk,
+/// draws progress and stops on a signal; Python stops on Ctrl-C. Nothing it does changes the
+/// results.
+class RunWatcher {
+ public:
+  virtual ~RunWatcher() = default;
+  /// Once, before the first row: the history's columns.
+  virtual void columns(const std::vector<Column>& /*columns*/) {}
+  /// Each output row as it is recorded in the history (SI units; only when record_history).
+  virtual void row(const double* /*values*/) {}
+  /// After every accepted step; returning false stops the run with kInterrupted.
+  virtual bool proceed(double /*t_s*/, double /*altitude_m*/, long /*steps*/) { return true; }
 };
 
 /// How a run ended. `completed` and `ground` are successes.
-enum class RunStatus { kCompleted, kGround, kDiverged, kSingularity, kStepBudget, kWallTimeBudget };
+enum class RunStatus {
+  kCompleted,
+  kGround,
+  kDiverged,
+  kSingularity,
+  kStepBudget,
+  kWallTimeBudget,
+  kStalled,      // the stall rule of RunSettings
+  kInterrupted,  // the RunWatcher asked to stop (a signal, Ctrl-C)
+};
 const char* to_string(RunStatus status);
 
 struct RunEvent {
@@ -69,7 +100,9 @@ std::vector<Column> history_columns(const system::PrpsModel& model);
 /// (std::invalid_argument otherwise). Never throws for a diverging or singular run: the status
 /// says what happened and the history keeps what was computed up to then. The Newton-Euler
 /// formulation is available for the one-canopy payload form only (std::invalid_argument).
+/// `watcher`, when given, sees every row and may stop the run (kInterrupted).
 RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const StateVector& u0,
-                   const IntegratorSettings& integrator, const RunSettings& run);
+                   const IntegratorSettings& integrator, const RunSettings& run,
+                   RunWatcher* watcher = nullptr);
 
 }  // namespace prps::sim

@@ -1,0 +1,34 @@
+#pragma once
+// What `prps run` does while the simulation flies: streams the history to disk, draws a progress
+// line on a terminal and stops at SIGINT/SIGTERM (stop_signals.hpp).
+#include <chrono>
+#include <cstdio>
+
+#include "prps/io/history_stream.hpp"
+#include "prps/sim/simulation.hpp"
+
+namespace prps::cli {
+
+class CliRunWatcher : public sim::RunWatcher {
+ public:
+  /// Progress goes to `progress` only when it is a terminal.
+  CliRunWatcher(io::HistoryStream& stream, double end_time_s, std::FILE* progress);
+  void columns(const std::vector<sim::Column>& columns) override;
+  void row(const double* values) override;
+  bool proceed(double t_s, double altitude_m, long steps) override;
+  /// Ends the progress line.
+  void finish();
+
+  /// The progress text, e.g. "run t = 12.30 / 300 s  altitude 1234.5 m  45000 steps/s".
+  static std::string format(double t_s, double end_time_s, double altitude_m, double steps_per_s);
+
+ private:
+  io::HistoryStream& stream_;
+  double end_time_s_;
+  std::FILE* out_;
+  bool tty_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+}  // namespace prps::cli

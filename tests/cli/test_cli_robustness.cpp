@@ -1,0 +1,216 @@
+// `prps run` and `prps mc` as a batch scheduler and an impatient user treat them (issue 17):
+// SIGINT, SIGTERM and SIGKILL during a run keep what it computed, an unwritable output folder
+// is refused before any work, and a campaign stopped by SIGTERM resumes to the same bytes.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "file_support.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kSource = PRPS_SOURCE_DIR;
+
+using prps::test::read_file;
+
+std::string read(const fs::path& p) {
+  return read_file(p);
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = prps::test::fresh_dir("prps_cli", name);
+  fs::create_directories(d);
+  return d;
+}
+
+long lines(const fs::path& p) {
+  const std::string text = read(p);
+  return static_cast<long>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// The CLI as a child process (stdout and stderr to files in `dir`), so a test can signal it.
+class Child {
+ public:
+  Child(const std::vector<std::string>& args, const fs::path& dir) {
+    std::vector<std::string> argv{PRPS_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> c_argv;
+    for (std::string& a : argv) c_argv.push_back(a.data());
+    c_argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
+    posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (posix_spawn(&pid_, PRPS_CLI_PATH, &actions, nullptr, c_argv.data(), environ) != 0) {
+      pid_ = -1;
+    }
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      (void)wait();
+    }
+  }
+  bool started() const { return pid_ > 0; }
+  void signal(int sig) const { ::kill(pid_, sig); }
+  /// Exit code, or 128 + the signal that ended it.
+  int wait() {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    reaped_ = true;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+};
+
+// Polls until `file` has at least `n` lines (the child is past its set-up and computing).
+bool wait_for_lines(const fs::path& file, long n) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(file) && lines(file) >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// The vacuum case flown for a day of simulated time: seconds of wall time, long enough to be
+// signalled mid-run, one row per simulated second.
+fs::path long_scenario(const fs::path& dir) {
+  std::string text = read(kSource + "/scenarios/vacuum_check.toml");
+  const std::string run = text.substr(text.find("[run]"));
+  text.replace(text.find("[run]"), run.size(),
+               "[run]\nend_time_s = 86400.0\noutput_interval_s = 1.0\nstop_at_ground = false\n");
+  const fs::path file = dir / "long.toml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+class RunSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(RunSignal, WritesTheHistorySoFarAndExits128PlusTheSignal) {
+  const int sig = GetParam();
+  const fs::path dir = fresh_dir(fmt::format("signal{}", sig));
+  const fs::path out = dir / "out";
+  Child child({"run", long_scenario(dir).string(), "-o", out.string(), "--no-wall-time"}, dir);
+  ASSERT_TRUE(child.started());
+  // Rows in the streamed file: the run is integrating (the handlers are installed by then).
+  ASSERT_TRUE(wait_for_lines(out / "history.csv.partial", 3));
+  child.signal(sig);
+  EXPECT_EQ(child.wait(), 128 + sig) << read(dir / "stderr.txt");
+  EXPECT_FALSE(fs::exists(out / "history.csv.partial"));
+  ASSERT_TRUE(fs::exists(out / "history.csv"));
+  const std::string summary = read(out / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"status\": \"interrupted\""));
+  EXPECT_THAT(summary,
+              HasSubstr(sig == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM"));
+  // Every row computed is there, each complete, and the last is the state the summary keeps.
+  const std::string history = read(out / "history.csv");
+  EXPECT_GE(lines(out / "history.csv"), 3);
+  EXPECT_EQ(history.back(), '\n');
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, RunSignal, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return p.param == SIGINT ? std::string("Sigint") : "Sigterm";
+                         });
+
+TEST(Cli, KilledRunLeavesAReadablePartialHistory) {
+  const fs::path dir = fresh_dir("sigkill");
+  const fs::path out = dir / "out";
+  Child child({"run", long_scenario(dir).string(), "-o", out.string()}, dir);
+  ASSERT_TRUE(child.started());
+  ASSERT_TRUE(wait_for_lines(out / "history.csv.partial", 3));
+  child.signal(SIGKILL);
+  EXPECT_EQ(child.wait(), 128 + SIGKILL);
+  EXPECT_FALSE(fs::exists(out / "history.csv"));  // nothing looks complete
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // The header and whole rows up to the last flush (at most a second old).
+  const std::string partial = read(out / "history.csv.partial");
+  EXPECT_EQ(partial.substr(0, partial.find(',')), "t_s");
+  EXPECT_GE(lines(out / "history.csv.partial"), 3);
+  fs::remove_all(dir);
+}
+
+TEST(Cli, UnwritableOutputFolderIsRefusedBeforeAnyWork) {
+  const fs::path dir = fresh_dir("unwritable");
+  std::ofstream(dir / "a_file") << "not a folder\n";
+  for (const fs::path& bad : {dir / "a_file", dir / "a_file" / "sub"}) {
+    const auto start = std::chrono::steady_clock::now();
+    Child child({"run", long_scenario(dir).string(), "-o", bad.string()}, dir);
+    ASSERT_TRUE(child.started());
+    EXPECT_EQ(child.wait(), 2);
+    // The long scenario would run for many seconds: refused before it starts.
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+    EXPECT_THAT(read(dir / "stderr.txt"), HasSubstr(bad.string()));
+  }
+  Child mc({"mc", kSource + "/tests/mc/data/campaign.toml", "-o", (dir / "a_file").string()}, dir);
+  EXPECT_EQ(mc.wait(), 2);
+  EXPECT_THAT(read(dir / "stderr.txt"), HasSubstr("output folder"));
+  fs::remove_all(dir);
+}
+
+// SIGTERM (a scheduler's stop) during a campaign keeps the finished runs in runs.partial.csv;
+// --resume then writes the same bytes as a campaign never stopped.
+TEST(Cli, CampaignStoppedBySigtermResumesToTheSameBytes) {
+  const fs::path dir = fresh_dir("mc_sigterm");
+  const std::string campaign =
+      kSource + "/scenarios/campaigns/orion_like_one_main_out_dispersion.toml";
+  const std::vector<std::string> common{"mc", campaign, "--runs", "60", "-j", "2", "--no-plot"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  {
+    Child whole(with({"-o", (dir / "whole").string()}), dir);
+    ASSERT_EQ(whole.wait(), 0) << read(dir / "stderr.txt");
+  }
+  const fs::path part = dir / "part";
+  {
+    Child child(with({"-o", part.string()}), dir);
+    ASSERT_TRUE(wait_for_lines(part / "runs.partial.csv", 4));  // header and 3 runs streamed
+    child.signal(SIGTERM);
+    EXPECT_EQ(child.wait(), 128 + SIGTERM) << read(dir / "stderr.txt");
+  }
+  EXPECT_FALSE(fs::exists(part / "runs.csv"));
+  ASSERT_TRUE(fs::exists(part / "runs.partial.csv"));
+  const long kept = lines(part / "runs.partial.csv") - 1;
+  EXPECT_GE(kept, 3);
+  EXPECT_LT(kept, 60);
+  {
+    Child resumed(with({"-o", part.string(), "--resume"}), dir);
+    ASSERT_EQ(resumed.wait(), 0) << read(dir / "stderr.txt");
+  }
+  for (const char* f : {"runs.csv", "statistics.json"}) {
+    EXPECT_EQ(read(part / f), read(dir / "whole" / f)) << f;
+  }
+  EXPECT_FALSE(fs::exists(part / "runs.partial.csv"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
