@@ -126,7 +126,7 @@ fuzz: deps
 	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF -DPRPS_BUILD_PYTHON=OFF; \
 	fi
 	$(CCACHE_ENV) cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_scenario
-	@mkdir -p $(FUZZ_CORPUS) && find scenarios fuzz/regressions -maxdepth 1 -name '*.toml' -exec cp -n {} $(FUZZ_CORPUS)/ \;
+	@mkdir -p $(FUZZ_CORPUS) && find scenarios fuzz/regressions fuzz/rejections -maxdepth 1 -name '*.toml' -exec cp -n {} $(FUZZ_CORPUS)/ \;
 
 # A bounded one-minute run for CI: any crash, sanitizer report, uncaught exception or hang fails.
 FUZZ_SECONDS ?= 60

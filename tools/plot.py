@@ -169,6 +169,12 @@ def main():
     ap.add_argument("--pitch-damping", nargs="*", default=[],
                     help="LABEL=DIR runs (canopy pitch-damping study, CLUSTERS.md 7)")
     a = ap.parse_args()
+    if not (a.e2e or a.srb or a.riser or a.mass or a.pitch_damping):
+        # Nothing to draw is a usage error, not a silent success.
+        ap.error("no run folder given: name one with --srb DIR (Fig. 2), --e2e DIR (Figs. 9-12), "
+                 "--riser, --mass or --pitch-damping LABEL=DIR")
+    if a.fixed_geometry and not a.e2e:
+        ap.error("--fixed-geometry needs --e2e (Figs. 4-5 compare the two)")
     os.makedirs(a.out, exist_ok=True)
     e2e = read(a.e2e) if a.e2e else None
     if a.srb:

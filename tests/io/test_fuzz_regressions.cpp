@@ -49,6 +49,25 @@ TEST(FuzzRegressions, StoredReproducersAreRejectedOrRunWithoutEscapingErrors) {
   }
 }
 
+// Inputs refused since the fuzzer and the hostile-user pass of issue 17 (fuzz/rejections, also
+// seeds of the fuzz corpus): each is a located error whose message holds its "# expect:" text.
+TEST(FuzzRegressions, KnownRejectionsAreLocatedErrorsSayingWhy) {
+  const std::vector<fs::path> files = toml_files(fs::path(PRPS_SOURCE_DIR) / "fuzz" / "rejections");
+  EXPECT_GE(files.size(), 8u);
+  for (const fs::path& p : files) {
+    SCOPED_TRACE(p.string());
+    const std::string text = read_file(p);
+    const std::string tag = "# expect: ";
+    ASSERT_EQ(text.rfind(tag, 0), 0u) << "first line must be '# expect: ...'";
+    const std::string expect = text.substr(tag.size(), text.find('\n') - tag.size());
+    Outcome o;
+    ASSERT_NO_THROW(o = run_scenario_text(text));
+    EXPECT_TRUE(o.rejected) << o.message;
+    EXPECT_NE(o.message.find("fuzz.toml:"), std::string::npos) << o.message;
+    EXPECT_NE(o.message.find(expect), std::string::npos) << o.message;
+  }
+}
+
 TEST(FuzzRegressions, TheSeedCorpusRuns) {
   for (const fs::path& p : toml_files(fs::path(PRPS_SOURCE_DIR) / "scenarios")) {
     SCOPED_TRACE(p.string());

@@ -173,11 +173,7 @@ void read_canopy(TableReader t, system::ParachuteParams& p) {
 
 // finish() with the table's allowed keys added to an unknown-key message.
 void finish_listing(const TableReader& t, std::string_view allowed) {
-  try {
-    t.finish();
-  } catch (const ScenarioError& e) {
-    throw ScenarioError(fmt::format("{}; allowed keys: {}", e.what(), allowed));
-  }
+  t.finish(fmt::format("; allowed keys: {}", allowed));
 }
 
 // Stages of a general schedule (CLUSTERS.md 3): inline tables, times from line stretch.
@@ -698,6 +694,9 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   Scenario sc;
   sc.source = name;
   TableReader root(doc, "", name);
+  // Unknown keys are reported once every table has been read, so the message can say which
+  // table reads a key given in the wrong one.
+  root.defer_unknown_keys();
   {
     TableReader meta = root.table_or_empty("scenario");
     sc.name = meta.string_or("name", "unnamed");
@@ -733,6 +732,7 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
                             sc.q0[x0]));
   }
   root.finish();
+  root.finish_document();
   return sc;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -51,7 +52,16 @@ const toml::table& TableReader::empty_table() {
 }
 
 TableReader::TableReader(const toml::table& table, std::string path, std::string file)
-    : table_(&table), path_(std::move(path)), file_(std::move(file)) {}
+    : TableReader(table, std::move(path), std::move(file), std::make_shared<Document>()) {
+  document_->root = &table;
+}
+
+TableReader::TableReader(const toml::table& table, std::string path, std::string file,
+                         std::shared_ptr<Document> document)
+    : table_(&table),
+      path_(std::move(path)),
+      file_(std::move(file)),
+      document_(std::move(document)) {}
 
 std::string TableReader::key_path(std::string_view key) const {
   if (path_.empty()) return std::string(key);
@@ -80,6 +90,7 @@ bool TableReader::has(std::string_view key) const {
 
 const toml::node* TableReader::get(std::string_view key) {
   consumed_.insert(std::string(key));
+  if (document_->defer_unknown) document_->asked.emplace(path_, std::string(key));
   return table_->get(key);
 }
 
@@ -130,13 +141,61 @@ std::optional<double> TableReader::optional_number(std::string_view key, std::st
   return v;
 }
 
+namespace {
+
+// The first table below `table` (depth first, `path` its key path) that holds `key`, other
+// than `except`: where a user put a key that belongs elsewhere.
+std::optional<std::pair<std::string, const toml::node*>> find_key(const toml::table& table,
+                                                                  const std::string& path,
+                                                                  std::string_view key,
+                                                                  const std::string& except) {
+  const auto child_path = [&](std::string_view k) {
+    return path.empty() ? std::string(k) : fmt::format("{}.{}", path, k);
+  };
+  if (path != except) {
+    if (const toml::node* n = table.get(key)) return std::pair{child_path(key), n};
+  }
+  for (auto&& [k, node] : table) {
+    if (const toml::table* sub = node.as_table()) {
+      if (auto found = find_key(*sub, child_path(k.str()), key, except)) return found;
+    } else if (const toml::array* arr = node.as_array(); arr && arr->is_array_of_tables()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        const std::string p = fmt::format("{}[{}]", child_path(k.str()), i);
+        if (auto found = find_key(*arr->get(i)->as_table(), p, key, except)) return found;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::string TableReader::typo_hint(std::string_view missing) const {
   for (auto&& [k, node] : *table_) {
     if (k.str() != missing && edit_distance(k.str(), missing) <= 2) {
       return fmt::format(" (found '{}': did you mean '{}'?)", key_path(k.str()), key_path(missing));
     }
   }
+  // The key given in another table: say where it is and where it belongs.
+  if (document_->root) {
+    if (const auto found = find_key(*document_->root, "", missing, path_)) {
+      const toml::source_region& src = found->second->source();
+      return fmt::format(" (found '{}' on line {}: it belongs in [{}])", found->first,
+                         src.begin.line, path_);
+    }
+  }
   return {};
+}
+
+std::string TableReader::belongs_hint(std::string_view key) const {
+  std::vector<std::string> tables;
+  for (const auto& [path, asked] : document_->asked) {
+    if (asked == key && path != path_ && !path.empty()) tables.push_back(path);
+  }
+  if (tables.empty()) return {};
+  std::string list;
+  for (const std::string& t : tables) list += fmt::format("{}[{}]", list.empty() ? "" : " or ", t);
+  return fmt::format(" (it belongs in {})", list);
 }
 
 double TableReader::number(std::string_view key, std::string_view unit, Range range) {
@@ -313,14 +372,14 @@ TableReader TableReader::table(std::string_view key) {
         fmt::format("{}: missing required table [{}]{}", file_, key_path(key), typo_hint(key)));
   }
   if (!node->is_table()) fail(key, fmt::format("expected a table, got {}", describe_node(*node)));
-  return TableReader(*node->as_table(), key_path(key), file_);
+  return TableReader(*node->as_table(), key_path(key), file_, document_);
 }
 
 TableReader TableReader::table_or_empty(std::string_view key) {
   const toml::node* node = get(key);
-  if (!node) return TableReader(empty_table(), key_path(key), file_);
+  if (!node) return TableReader(empty_table(), key_path(key), file_, document_);
   if (!node->is_table()) fail(key, fmt::format("expected a table, got {}", describe_node(*node)));
-  return TableReader(*node->as_table(), key_path(key), file_);
+  return TableReader(*node->as_table(), key_path(key), file_, document_);
 }
 
 std::vector<TableReader> TableReader::tables(std::string_view key, std::size_t min_size,
@@ -341,12 +400,13 @@ std::vector<TableReader> TableReader::tables(std::string_view key, std::size_t m
   }
   std::vector<TableReader> out;
   for (std::size_t i = 0; i < arr->size(); ++i) {
-    out.emplace_back(*arr->get(i)->as_table(), fmt::format("{}[{}]", key_path(key), i), file_);
+    out.push_back(TableReader(*arr->get(i)->as_table(), fmt::format("{}[{}]", key_path(key), i),
+                              file_, document_));
   }
   return out;
 }
 
-void TableReader::finish() const {
+void TableReader::finish(std::string_view note) const {
   for (auto&& [k, node] : *table_) {
     const std::string_view name = k.str();
     if (consumed_.count(name)) continue;
@@ -359,19 +419,41 @@ void TableReader::finish() const {
         suggestion = known;
       }
     }
-    throw ScenarioError(fmt::format(
-        "{}: unknown key '{}'{}", location(&node), key_path(name),
-        suggestion.empty() ? std::string()
-                           : fmt::format(" (did you mean '{}'?)", key_path(suggestion))));
+    std::string message =
+        fmt::format("{}: unknown key '{}'{}{}", location(&node), key_path(name),
+                    suggestion.empty() ? std::string()
+                                       : fmt::format(" (did you mean '{}'?)", key_path(suggestion)),
+                    note);
+    if (!document_->defer_unknown) throw ScenarioError(message + belongs_hint(name));
+    document_->unknown.push_back({std::move(message), path_, std::string(name)});
   }
+}
+
+void TableReader::defer_unknown_keys() {
+  document_->defer_unknown = true;
+}
+
+void TableReader::finish_document() const {
+  if (document_->unknown.empty()) return;
+  const Document::Unknown& first = document_->unknown.front();
+  // The hint is the reader's of the table that holds the key.
+  const TableReader holder(*table_, first.path, file_, document_);
+  throw ScenarioError(first.message + holder.belongs_hint(first.key));
 }
 
 toml::table parse_toml_text(std::string_view text, const std::string& name) {
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw ScenarioError(fmt::format("{}:{}:{}: TOML syntax error: {}", name, e.source().begin.line,
-                                    e.source().begin.column, e.description()));
+    // toml++ calls a string that runs to the end of its line a control character (the newline).
+    const bool unterminated =
+        e.description().find("unescaped control characters") != std::string_view::npos;
+    throw ScenarioError(fmt::format(
+        "{}:{}:{}: TOML syntax error: {}{}", name, e.source().begin.line, e.source().begin.column,
+        e.description(),
+        unterminated ? " (a string missing its closing quote? a \"...\" string must close on its "
+                       "line)"
+                     : ""));
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -89,8 +90,15 @@ class TableReader {
   /// reader's path is key[i].
   std::vector<TableReader> tables(std::string_view key, std::size_t min_size, std::size_t max_size);
 
-  /// Rejects every key that was not read.
-  void finish() const;
+  /// Rejects every key that was not read (at once, or at finish_document once deferred);
+  /// `note` is appended to the message (e.g. the table's allowed keys).
+  void finish(std::string_view note = {}) const;
+
+  /// On the document's root reader: from now on, finish() of every table of the document
+  /// collects its unknown keys instead of throwing, and finish_document() reports the first one
+  /// with a "belongs in [table]" hint when another table of the document reads that key.
+  void defer_unknown_keys();
+  void finish_document() const;
 
   /// A located error about `key` of this table (or about the table itself when key is empty).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
@@ -109,9 +117,26 @@ class TableReader {
   /// " (found 'x': did you mean 'y'?)" when the table holds a near miss of a missing key.
   std::string typo_hint(std::string_view missing) const;
 
+  // Shared by the readers of one document: its root (to find a key given in the wrong table)
+  // and, with defer_unknown_keys, every (table, key) asked for and every unknown key found.
+  struct Document {
+    const toml::table* root = nullptr;
+    bool defer_unknown = false;
+    std::set<std::pair<std::string, std::string>> asked;
+    struct Unknown {
+      std::string message, path, key;
+    };
+    std::vector<Unknown> unknown;
+  };
+  TableReader(const toml::table& table, std::string path, std::string file,
+              std::shared_ptr<Document> document);
+  /// " (it belongs in [x])" when another table of the document reads `key`.
+  std::string belongs_hint(std::string_view key) const;
+
   const toml::table* table_;
   std::string path_;
   std::string file_;
+  std::shared_ptr<Document> document_;
   std::set<std::string, std::less<>> consumed_;
   static const toml::table& empty_table();
 };
