@@ -54,7 +54,7 @@ build: configure
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.
-STUDIES := e2e_fixed_geometry srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
+STUDIES := e2e_fixed_geometry e2e_60mps srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
   srb_riser_mass srb_no_apparent_mass srb_canopy_pitch_damping
 CLUSTERS := srb_three_mains srb_two_mains orion_like_mains orion_like_one_main_out
 run: build

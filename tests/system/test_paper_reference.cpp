@@ -55,6 +55,11 @@ Table read_csv(const std::string& path) {
 }
 
 io::Scenario paper_case(const std::string& name) {
+  // The end-to-end reference was written from the case as first shipped (60 m/s), kept as the
+  // study e2e_60mps when the shipped case moved to the SRB's deployment state (issue 16).
+  if (name == "end_to_end") {
+    return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/studies/e2e_60mps.toml");
+  }
   return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + name + ".toml");
 }
 

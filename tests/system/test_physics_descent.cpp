@@ -195,13 +195,13 @@ TEST(PhysicsRegression, EndToEndSummary) {
   ASSERT_FALSE(r.events.empty());
   EXPECT_EQ(r.events.front().name, "line_stretch");
   expect_goldens("end_to_end",
-                 {{"line stretch [s]", 1.280053732, r.events.front().t_s},
-                  {"ground time [s]", 33.196046, r.t_final_s},
-                  {"touchdown vertical speed [m/s]", 44.561825, -m.final_velocity_N.x()},
-                  {"landing point east [m]", 255.55290, m.final_east_m},
-                  {"peak riser tension [N]", 1392890.6, m.peak_riser_tension_N},
-                  {"peak parachute aero force [N]", 1287496.4, m.peak_parachute_aero_force_N},
-                  {"peak payload load factor [g]", 2.0719152, m.peak_payload_load_factor_g}});
+                 {{"line stretch [s]", 1.279766107, r.events.front().t_s},
+                  {"ground time [s]", 29.619077, r.t_final_s},
+                  {"touchdown vertical speed [m/s]", 44.563493, -m.final_velocity_N.x()},
+                  {"landing point east [m]", 224.15403, m.final_east_m},
+                  {"peak riser tension [N]", 1524234.2, m.peak_riser_tension_N},
+                  {"peak parachute aero force [N]", 1493217.2, m.peak_parachute_aero_force_N},
+                  {"peak payload load factor [g]", 2.4058944, m.peak_payload_load_factor_g}});
 }
 
 }  // namespace
