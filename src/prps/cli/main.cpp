@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "mc_command.hpp"
@@ -14,8 +15,10 @@
 #include "prps/io/compare_outputs.hpp"
 #include "prps/io/eom_report.hpp"
 #include "prps/io/history_stream.hpp"
+#include "prps/io/modes_report.hpp"
 #include "prps/io/output_files.hpp"
 #include "prps/io/scenario.hpp"
+#include "prps/sim/modes.hpp"
 #include "prps/sim/simulation.hpp"
 #include "report_command.hpp"
 #include "run_watcher.hpp"
@@ -148,6 +151,40 @@ int eom_command(const std::string& scenario_file, const std::string& state_file,
   return kOk;
 }
 
+int modes_command(const std::string& scenario_file, std::optional<double> t,
+                  std::optional<double> altitude_m, bool json) {
+  prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  print_warnings(sc);
+  std::vector<std::string> dropped;
+  const prps::system::PrpsModel model(prps::sim::linearisable_params(sc.params, dropped));
+  for (const std::string& d : dropped) {
+    std::cerr << "note: linearised without " << d
+              << " (a relay at zero angle of attack; [aero] zero_alpha_fade_deg keeps it smooth)\n";
+  }
+  // The first guess: where the scenario's own run ends (its swings mostly decayed), at the
+  // scenario's initial altitude (or --altitude); the run's start if the run fails.
+  const int x0 = prps::system::dispatch_layout(model.layout(),
+                                               [](auto l) { return decltype(l)::kTranslation; });
+  prps::sim::RunSettings settle = sc.run;
+  settle.record_history = false;
+  const prps::sim::RunResult r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, settle);
+  const bool settled =
+      r.status == prps::sim::RunStatus::kCompleted || r.status == prps::sim::RunStatus::kGround;
+  prps::sim::StateVector q_guess = settled ? r.q_final : sc.q0;
+  const prps::sim::StateVector u_guess = settled ? r.u_final : sc.u0;
+  q_guess[x0] = altitude_m.value_or(sc.q0[x0]);
+  // After every inflation stage by default: the run's end.
+  const prps::sim::TrimState trim =
+      prps::sim::steady_descent(model, q_guess, u_guess, t.value_or(sc.run.end_time_s));
+  const prps::sim::ModeAnalysis modes = prps::sim::linear_modes(model, trim);
+  if (json) {
+    std::cout << prps::io::modes_json(model, modes).dump(2) << "\n";
+  } else {
+    std::cout << sc.name << ": " << prps::io::modes_table(model, modes);
+  }
+  return kOk;
+}
+
 }  // namespace
 
 namespace {
@@ -204,6 +241,23 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   compare->add_flag("--no-plot", no_plot,
                     "Skip pitch_compare.png (tools/plot_compare.py with /usr/bin/python3)");
+
+  std::optional<double> modes_time, modes_altitude;
+  bool modes_json = false;
+  CLI::App* modes = app.add_subcommand(
+      "modes",
+      "Steady descent and its small-motion modes: frequencies, damping ratios and mode shapes of "
+      "the equations of motion linearised there (docs/cli.md)");
+  modes->add_option("scenario", scenario, "Scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  modes->add_option("--time", modes_time,
+                    "Time of the evaluation [s] (inflation stage); default run.end_time_s");
+  modes
+      ->add_option("--altitude", modes_altitude,
+                   "Altitude of the payload CG [m]; default the scenario's initial x0_m")
+      ->check(CLI::Range(-1000.0, 80000.0));
+  modes->add_flag("--json", modes_json, "Print JSON instead of the table");
 
   CLI::App* check = app.add_subcommand("check", "Validate a scenario file and exit");
   check->add_option("scenario", scenario, "Scenario file (TOML)")
@@ -271,6 +325,7 @@ int run_cli(int argc, char** argv) {
     if (*report) return prps::cli::report_command(report_args);
     if (*run) return run_command(scenario, out_dir, !no_wall_time);
     if (*eom) return eom_command(scenario, state_file, t);
+    if (*modes) return modes_command(scenario, modes_time, modes_altitude, modes_json);
     if (*compare) return compare_command(scenario, out_dir, !no_plot, argv[0]);
     if (*check) {
       const prps::io::Scenario sc = prps::io::load_scenario(scenario);
