@@ -54,6 +54,12 @@ void read_environment(TableReader t, system::EnvironmentParams& env) {
     env.tropical.sea_level_pressure_Pa =
         t.number_or("sea_level_pressure_Pa", 101325.0, "Pa", Range::positive());
     env.tropical.gravity_m_per_s2 = env.gravity_m_per_s2;
+    // The tropical atmosphere's pressure integrates the hydrostatic equation with this g.
+    if (!(env.gravity_m_per_s2 > 0.0)) {
+      t.fail("gravity_m_per_s2",
+             "atmosphere = \"ista\" integrates the hydrostatic equation with it: expected a "
+             "number > 0 (or another atmosphere)");
+    }
   }
   env.launch_azimuth_rad =
       kDegToRad * t.number_or("launch_azimuth_deg", 0.0, "deg", Range::closed(-360.0, 360.0));
@@ -369,7 +375,9 @@ void read_initial_entries(TableReader& t, const std::vector<InitialEntry>& entri
     if (i == system::kLRiser) {
       q[e.index] = t.number_or("L_riser_m", e.l0, "m", Range::positive());
     } else if (i == system::kX0) {
-      q[e.index] = t.number("x0_m", "m");
+      // Bounded so that a metre of descent is still representable (the stall rule, the ground
+      // event): from 10 km below sea level to 1000 km, far above any atmosphere table.
+      q[e.index] = t.number("x0_m", "m", Range::closed(-1e4, 1e6));
     } else {
       q[e.index] = t.number_or(fmt::format("{}_m", name), 0.0, "m");
     }

@@ -78,7 +78,7 @@ TrimState trim_with(const system::PrpsModel& model, const StateVector& q_guess,
   // m/s^2 and rad/s^2: 1e-7 g, far below any load; a near-neutral roll converges slowly below it
   constexpr double kTolerance = 1e-6;
   double mu = 1e-6;  // Levenberg-Marquardt damping, relative to the diagonal of J^T J
-  for (out.iterations = 0; out.iterations < 500 && r.cwiseAbs().maxCoeff() > kTolerance;
+  for (out.iterations = 0; out.iterations < 2000 && r.cwiseAbs().maxCoeff() > kTolerance;
        ++out.iterations) {
     MatrixXd J(NU, NU);
     for (int k = 0; k < NU; ++k) {
@@ -112,7 +112,7 @@ TrimState trim_with(const system::PrpsModel& model, const StateVector& q_guess,
   if (!(out.residual <= kTolerance)) {
     throw std::runtime_error(fmt::format(
         "no steady descent found at t = {} s: the Newton iteration stopped after {} steps with "
-        "max |udot| = {:.3g} (the scenario's initial state is the first guess)",
+        "max |udot| = {:.3g} from the given first guess",
         t_s, out.iterations, out.residual));
   }
   out.q = y.head(NQ);
