@@ -35,14 +35,15 @@ if(PRPS_ARCH)
   string(MAKE_C_IDENTIFIER "PRPS_MARCH_${PRPS_ARCH}_SUPPORTED" PRPS_MARCH_CHECK)
   check_cxx_compiler_flag("-march=${PRPS_ARCH}" ${PRPS_MARCH_CHECK})
   if(${PRPS_MARCH_CHECK})
-    add_compile_options(-march=${PRPS_ARCH})
+    list(APPEND PRPS_ARCH_FLAGS -march=${PRPS_ARCH})
     # GCC 12's AVX-512 intrinsic headers self-initialize their "undefined" vectors (__Y = __Y),
     # which floods every Eigen translation unit with false -Wmaybe-uninitialized warnings (fixed
     # in GCC 13). AVX-512 buys nothing measurable here (3-vectors and 9 x 9 blocks: 590-601 ns
     # per evaluation with it, 599-615 ns without, alternating runs), so it is left out there.
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      add_compile_options(-mno-avx512f)
+      list(APPEND PRPS_ARCH_FLAGS -mno-avx512f)
     endif()
+    add_compile_options(${PRPS_ARCH_FLAGS})
   else()
     message(WARNING "PRPS_ARCH: the compiler does not accept -march=${PRPS_ARCH}; building without it")
   endif()
@@ -90,7 +91,16 @@ foreach(PRPS_LAYOUT_FORM payload confluence)
   endforeach()
 endforeach()
 add_library(prps_lib STATIC ${PRPS_LIB_SOURCES})
-target_include_directories(prps_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+include(GNUInstallDirs)
+target_include_directories(prps_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Installed as libprps.a, imported by downstream projects as prps::prps (find_package(prps)).
+set_target_properties(prps_lib PROPERTIES OUTPUT_NAME prps EXPORT_NAME prps)
+# Code that includes the headers must use the same instruction set: Eigen's fixed-size types
+# change their alignment with it (16 bytes SSE, 32 AVX), so a program built without -march=native
+# against a native library corrupts its heap.
+# (In the build tree add_compile_options already gives every target these flags.)
+target_compile_options(prps_lib INTERFACE "$<INSTALL_INTERFACE:${PRPS_ARCH_FLAGS}>")
 target_link_libraries(prps_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                                       PkgConfig::TOMLPP PRIVATE prps_warnings)
 target_compile_definitions(prps_lib PUBLIC PRPS_VERSION="${PROJECT_VERSION}")
@@ -128,3 +138,5 @@ endif()
 if(PRPS_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+include(cmake/install.cmake)

@@ -14,9 +14,9 @@ DEB_PACKAGES := build-essential cmake ninja-build ccache pkg-config \
   pybind11-dev python3-dev python3-pytest \
   clang libclang-rt-14-dev clang-tidy \
   libopenmpi-dev openmpi-bin \
-  chromium
+  chromium help2man
 
-.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy
+.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy install
 
 # Install only the packages that are missing; non-interactive so CI and fresh machines never block.
 deps:
@@ -51,6 +51,13 @@ configure: deps
 
 build: configure
 	$(CCACHE_ENV) cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# Install the command, library, CMake package, Python module, man page and share/prps (issue 18):
+#   make install                 # into /usr/local (as root)
+#   make install PREFIX=$HOME/.local
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.

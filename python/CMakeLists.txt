@@ -21,6 +21,23 @@ set_target_properties(prps_python PROPERTIES OUTPUT_NAME _core
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py ${PRPS_PYTHON_DIR}/prps/__init__.py
                COPYONLY)
 
+# Debian's /usr/bin/python3 reads /usr/lib/python3/dist-packages for packages and
+# /usr/local/lib/python3.X/dist-packages for local installs: `import prps` with no PYTHONPATH.
+if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  set(PRPS_PYTHON_DEFAULT lib/python3/dist-packages)
+else()
+  set(PRPS_PYTHON_DEFAULT
+      lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+endif()
+# -DPRPS_PYTHON_INSTALL_DIR=... (relative to the prefix) overrides it.
+if(NOT PRPS_PYTHON_INSTALL_DIR)
+  set(PRPS_PYTHON_INSTALL_DIR ${PRPS_PYTHON_DEFAULT})
+endif()
+set(PRPS_PYTHON_INSTALL_DIR ${PRPS_PYTHON_INSTALL_DIR} PARENT_SCOPE)  # for the install test
+install(TARGETS prps_python LIBRARY DESTINATION ${PRPS_PYTHON_INSTALL_DIR}/prps)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py
+        DESTINATION ${PRPS_PYTHON_INSTALL_DIR}/prps)
+
 if(PRPS_BUILD_TESTS)
   # The tests compare against the CLI, so they get its path; no cache or bytecode in the sources.
   add_test(NAME python_tests

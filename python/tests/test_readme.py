@@ -1,6 +1,6 @@
 """Every command block of the README runs as written (issue 17): the shell lines exit 0 and the
 Python snippet runs, in a scratch folder laid out like the repository (build/, scenarios/,
-tools/, examples/ linked), after the default run that `make run` (the first block) writes."""
+tools/, examples/ linked), after the default run that `make run` writes."""
 
 import os
 import re
@@ -30,13 +30,16 @@ def checkout(tmp_path_factory):
 
 
 def shell_lines():
+    """The README's shell lines but its `make` ones: `make run` and `make test` are the two
+    commands the suite itself runs under, and `make install` is tested on a scratch prefix
+    (tests/install/install_tree.sh) rather than on this machine's /usr/local."""
     sh = blocks("sh")
-    assert sh and sh[0].split() == ["make", "run", "make", "test"], "first block: the two commands"
+    assert ["make", "run", "make", "test"] in [b.split() for b in sh], "the two commands"
     lines = []
-    for block in sh[1:]:
+    for block in sh:
         for line in block.splitlines():
             command = line.split(" #")[0].strip()
-            if command:
+            if command and not command.startswith("make "):
                 lines.append(command)
     return lines
 

@@ -23,6 +23,7 @@
 #include "report_command.hpp"
 #include "run_watcher.hpp"
 #include "stop_signals.hpp"
+#include "tool_script.hpp"
 
 namespace {
 
@@ -94,18 +95,6 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
   return exit_code(r.status);
 }
 
-// tools/plot_compare.py next to the working folder or the installed tree (bin/../tools).
-std::filesystem::path plot_script(const char* argv0) {
-  std::filesystem::path name = std::filesystem::path("tools") / "plot_compare.py";
-  if (std::filesystem::exists(name)) return name;
-  std::error_code ec;
-  const auto exe = std::filesystem::weakly_canonical(argv0, ec);
-  if (!ec && std::filesystem::exists(exe.parent_path().parent_path() / name)) {
-    return exe.parent_path().parent_path() / name;
-  }
-  return {};
-}
-
 int compare_command(const std::string& scenario_file, const std::string& out_dir, bool plot,
                     const char* argv0) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
@@ -130,7 +119,7 @@ int compare_command(const std::string& scenario_file, const std::string& out_dir
       out_dir);
   if (plot) {
     // The plot is a convenience: a missing script or matplotlib is reported, not an error.
-    const std::filesystem::path script = plot_script(argv0);
+    const std::filesystem::path script = prps::cli::tool_script("plot_compare.py", argv0);
     const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), out_dir);
     if (script.empty() || std::system(cmd.c_str()) != 0) {
       std::cerr

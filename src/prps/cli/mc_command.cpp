@@ -12,24 +12,13 @@
 #include "prps/mc/campaign_run.hpp"
 #include "prps/mc/progress.hpp"
 #include "stop_signals.hpp"
+#include "tool_script.hpp"
 
 namespace prps::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// tools/plot_mc.py next to the working folder or the installed tree (bin/../tools).
-fs::path plot_script(const char* argv0) {
-  fs::path name = fs::path("tools") / "plot_mc.py";
-  if (fs::exists(name)) return name;
-  std::error_code ec;
-  const auto exe = fs::weakly_canonical(argv0, ec);
-  if (!ec && fs::exists(exe.parent_path().parent_path() / name)) {
-    return exe.parent_path().parent_path() / name;
-  }
-  return {};
-}
 
 int replay_one(const mc::Campaign& c, long index, const std::string& out_dir) {
   if (index < 0 || index >= c.runs) {
@@ -105,7 +94,7 @@ int mc_command(const McArgs& args, const ProcessGroup& group, const char* argv0)
   }
   if (args.plot) {
     // The plots are a convenience: a missing script or matplotlib is reported, not an error.
-    const fs::path script = plot_script(argv0);
+    const fs::path script = tool_script("plot_mc.py", argv0);
     const std::string cmd =
         fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), args.out_dir);
     if (script.empty() || std::system(cmd.c_str()) != 0) {

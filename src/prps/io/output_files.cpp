@@ -132,6 +132,7 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
                            bool include_wall_time) {
   nlohmann::json s;
   s["format_version"] = 1;  // checked by prps report (prps/report/run_data.hpp)
+  s["prps_version"] = PRPS_VERSION;
   s["scenario"] = {{"name", scenario.name}, {"file", scenario.source}};
   s["status"] = sim::to_string(result.status);
   s["message"] = result.message;

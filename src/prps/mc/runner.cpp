@@ -244,6 +244,7 @@ nlohmann::json campaign_statistics(const Campaign& campaign,
                                    const std::vector<RunRecord>& records) {
   nlohmann::json j;
   j["campaign"] = campaign.name;
+  j["prps_version"] = PRPS_VERSION;
   j["campaign_file"] = campaign.file;
   j["scenario_file"] = campaign.scenario_file;
   j["master_seed"] = campaign.master_seed;
