@@ -106,9 +106,12 @@ clean:
 # about 3x faster). The long physics integrations (ClusterDynamics: 100 s conservation and
 # symmetry runs at 1e-10 tolerance) are left to the normal suite: they run the code paths the
 # short tests run here (every layout and load, ClusterLayouts and BlockSolve), only for longer,
-# and took 19 of the 23 CPU-minutes of the sanitized suite (up to 460 s each under ASan).
+# and took 19 of the 23 CPU-minutes of the sanitized suite (up to 460 s each under ASan). So is
+# the SIGTERM-then-resume test of `prps mc` (three 60-run campaigns through the CLI: 5.6 s
+# normally, 268 s under ASan); the campaign code it drives (streamed partial table, checksums,
+# resume) runs sanitized in McCampaign.*, the signal handling in Cli/RunSignal.*.
 ASAN_DIR ?= build-asan
-ASAN_EXCLUDE := ^ClusterDynamics\.
+ASAN_EXCLUDE := ^ClusterDynamics\.|^Cli\.CampaignStoppedBySigterm
 test-asan: deps
 	@if [ ! -f $(ASAN_DIR)/build.ninja ]; then \
 	  CXX=clang++ cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
