@@ -16,7 +16,7 @@ DEB_PACKAGES := build-essential cmake ninja-build ccache pkg-config \
   libopenmpi-dev openmpi-bin \
   chromium help2man
 
-.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy install
+.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy install deb
 
 # Install only the packages that are missing; non-interactive so CI and fresh machines never block.
 deps:
@@ -58,6 +58,11 @@ build: configure
 PREFIX ?= /usr/local
 install: build
 	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# The Debian package, built by CPack from the install rules: $(BUILD_DIR)/prps_<version>_amd64.deb
+# (install with `apt-get install ./$(BUILD_DIR)/prps_*.deb`, which pulls its dependencies).
+deb: build
+	cd $(BUILD_DIR) && cpack -G DEB
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.

@@ -46,3 +46,32 @@ if(PRPS_BUILD_TESTS AND PRPS_BUILD_PYTHON)
            COMMAND sh ${PROJECT_SOURCE_DIR}/tests/install/install_tree.sh ${PROJECT_BINARY_DIR}
                    ${PROJECT_VERSION} ${PRPS_PYTHON_INSTALL_DIR})
 endif()
+
+# The Debian package (`make deb` -> prps_<version>_amd64.deb): the same files under /usr. The
+# run-time libraries of the command and the Python module are found by dpkg-shlibdeps; the
+# rest is what the installed parts need: the interpreter and NumPy for `import prps`, and the
+# headers prps's own headers include, for programs built against prps::prps.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME prps)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "multibody parachute descent simulator (payload, elastic risers, 1 to 4 canopies)")
+set(CPACK_PACKAGE_DESCRIPTION
+    "prps simulates parachute descent as a multi-body system with the matrix form of Kane's method: the command, its Python module, the C++ library with a CMake package, scenarios and docs.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "prps developers <prps@users.noreply.github.com>")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "python3, python3-numpy, libeigen3-dev (>= 3.4), libfmt-dev, nlohmann-json3-dev, libtomlplusplus-dev, pkg-config")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-matplotlib")
+include(CPack)
+
+# The package installed, used and purged (tests/install/deb_package.sh; root only), in the suite
+# of the normal build (a sanitized build makes no package worth installing).
+if(PRPS_BUILD_TESTS AND PRPS_BUILD_PYTHON AND NOT PRPS_SANITIZE)
+  add_test(NAME deb_package
+           COMMAND sh ${PROJECT_SOURCE_DIR}/tests/install/deb_package.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_VERSION})
+endif()

@@ -1,0 +1,45 @@
+#!/bin/sh
+# The Debian package (issue 18): built by CPack, installed with apt-get (which resolves its
+# declared dependencies), used as a user would -- the command on PATH, a shipped scenario from
+# /usr/share/prps, `import prps` from /usr/bin/python3 with no PYTHONPATH, the C++ example built
+# against the installed CMake package -- then purged, leaving none of its files behind.
+# Needs root; skipped (exit 0, said so) without it or when a prps package is already installed.
+# Usage: deb_package.sh BUILD_DIR VERSION
+set -eu
+build=$1; version=$2
+if [ "$(id -u)" != 0 ]; then echo "skipped: needs root to install a package"; exit 0; fi
+if dpkg -s prps > /dev/null 2>&1; then echo "skipped: a prps package is installed already"; exit 0; fi
+work=$(mktemp -d /tmp/prps_deb.XXXXXX)
+cleanup() {
+  if dpkg -s prps > /dev/null 2>&1; then DEBIAN_FRONTEND=noninteractive apt-get purge -y -q prps > /dev/null 2>&1 || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+cpack -G DEB -B "$work" --config "$build/CPackConfig.cmake" > "$work/cpack.log"
+deb="$work/prps_${version}_amd64.deb"
+test -s "$deb"
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q "$deb" > "$work/apt.log" 2>&1
+dpkg -L prps > "$work/files"
+cd "$work"
+
+test "$(command -v prps)" = /usr/bin/prps
+test "$(prps --version)" = "$version"
+prps run /usr/share/prps/scenarios/srb_validation.toml -o run --no-wall-time > run.log
+grep -q '"status": "ground"' run/summary.json
+test -s /usr/share/man/man1/prps.1
+env -u PYTHONPATH /usr/bin/python3 -c "
+import prps
+assert prps.__version__ == '$version', prps.__version__
+assert prps.__file__.startswith('/usr/lib/'), prps.__file__
+"
+cmake -S /usr/share/prps/examples/cpp -B example -DCMAKE_BUILD_TYPE=Release > example.log
+cmake --build example >> example.log
+./example/touchdown /usr/share/prps/scenarios/srb_validation.toml | grep -q "ground at t ="
+
+DEBIAN_FRONTEND=noninteractive apt-get purge -y -q prps > purge.log 2>&1
+left=0
+while read -r f; do
+  if [ -f "$f" ] || [ -L "$f" ]; then echo "left behind: $f"; left=1; fi
+done < files
+test "$left" = 0
+echo "Debian package OK: $(wc -l < files) paths installed and removed"
