@@ -122,6 +122,30 @@ if(PRPS_WITH_MPI)
   find_program(PRPS_MPIEXEC NAMES mpirun mpiexec HINTS ${MPI_CXX_COMPILER_DIRECTORY})
 endif()
 
+# Run-time dispatch for portable builds (issue 18): with PRPS_DISPATCH_ARCH (e.g. x86-64-v3,
+# AVX2 + FMA) the whole command is built a second time for that level, from the same sources,
+# as prps-<level>, and the baseline `prps` hands over to it at start when the CPU has the level
+# (cli/dispatch.cpp). A whole second binary rather than multi-versioned functions: Eigen's inline
+# functions are weak symbols the linker would merge across two instruction sets in one binary.
+set(PRPS_DISPATCH_ARCH "" CACHE STRING
+    "Also build prps-<level> with -march=<level> and dispatch to it at run time (empty: none)")
+if(PRPS_DISPATCH_ARCH)
+  add_library(prps_lib_dispatch STATIC ${PRPS_LIB_SOURCES})
+  target_include_directories(prps_lib_dispatch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(prps_lib_dispatch PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                                                 PkgConfig::TOMLPP PRIVATE prps_warnings)
+  target_compile_definitions(prps_lib_dispatch PUBLIC PRPS_VERSION="${PROJECT_VERSION}")
+  # After the baseline -march, so this one wins.
+  target_compile_options(prps_lib_dispatch PUBLIC -march=${PRPS_DISPATCH_ARCH})
+  add_executable(prps_dispatch ${PRPS_CLI_SOURCES})
+  set_target_properties(prps_dispatch PROPERTIES OUTPUT_NAME prps-${PRPS_DISPATCH_ARCH})
+  target_link_libraries(prps_dispatch PRIVATE prps_lib_dispatch CLI11::CLI11 prps_warnings)
+  if(PRPS_WITH_MPI)
+    target_link_libraries(prps_dispatch PRIVATE MPI::MPI_CXX)
+  endif()
+  target_compile_definitions(prps PRIVATE PRPS_DISPATCH_LEVEL="${PRPS_DISPATCH_ARCH}")
+endif()
+
 # The page of `prps report` (report/): bundled and embedded into the prps binary.
 add_subdirectory(report)
 

@@ -59,10 +59,22 @@ PREFIX ?= /usr/local
 install: build
 	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
-# The Debian package, built by CPack from the install rules: $(BUILD_DIR)/prps_<version>_amd64.deb
-# (install with `apt-get install ./$(BUILD_DIR)/prps_*.deb`, which pulls its dependencies).
-deb: build
-	cd $(BUILD_DIR) && cpack -G DEB
+# The Debian package, built by CPack from the install rules in its own portable build:
+# $(PACKAGE_DIR)/prps_<version>_amd64.deb (install with `apt-get install ./$(PACKAGE_DIR)/prps_*.deb`,
+# which pulls its dependencies). Baseline x86-64-v2, so it runs on any x86-64 machine of the last
+# decade, and a second build of the command for x86-64-v3 (AVX2, FMA) that `prps` hands over to
+# where the CPU has it (docs/performance.md, "Portable package"). The suite's package test
+# (tests/install/deb_package.sh) packages the native build, to stay quick.
+PACKAGE_DIR ?= build-package
+deb: deps
+	@mpi=$$(command -v mpicxx > /dev/null && echo ON || echo OFF); \
+	if [ ! -f $(PACKAGE_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(PACKAGE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) \
+	    -DPRPS_WITH_MPI=$$mpi -DPRPS_ARCH=x86-64-v2 -DPRPS_DISPATCH_ARCH=x86-64-v3 \
+	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF -DCMAKE_INSTALL_PREFIX=/usr; \
+	fi
+	$(CCACHE_ENV) cmake --build $(PACKAGE_DIR) -j $(JOBS)
+	cd $(PACKAGE_DIR) && cpack -G DEB
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.

@@ -5,6 +5,10 @@
 include(CMakePackageConfigHelpers)
 
 install(TARGETS prps RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET prps_dispatch)
+  # Not on PATH: `prps` hands over to it (cli/dispatch.cpp looks in ../libexec/prps).
+  install(TARGETS prps_dispatch RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/prps)
+endif()
 install(TARGETS prps_lib prps_warnings EXPORT prpsTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -41,3 +41,7 @@ add_dependencies(prps prps_report_assets)
 # 64 KiB). The property is set where the target lives (source properties are per directory).
 set_source_files_properties(${PRPS_REPORT_ASSETS} TARGET_DIRECTORY prps
                             PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+if(TARGET prps_dispatch)
+  target_sources(prps_dispatch PRIVATE ${PRPS_REPORT_ASSETS})
+  add_dependencies(prps_dispatch prps_report_assets)
+endif()

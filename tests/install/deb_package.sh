@@ -27,6 +27,13 @@ test "$(prps --version)" = "$version"
 prps run /usr/share/prps/scenarios/srb_validation.toml -o run --no-wall-time > run.log
 grep -q '"status": "ground"' run/summary.json
 test -s /usr/share/man/man1/prps.1
+# A portable package (make deb) hands over to its x86-64-v3 build where the CPU has it.
+for fast in /usr/libexec/prps/prps-*; do
+  [ -x "$fast" ] || continue
+  PRPS_DISPATCH=verbose prps --version 2> dispatch.log > /dev/null
+  grep -q -e "running $fast" -e "the CPU lacks" dispatch.log
+  test "$("$fast" --version)" = "$version"
+done
 env -u PYTHONPATH /usr/bin/python3 -c "
 import prps
 assert prps.__version__ == '$version', prps.__version__

@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "dispatch.hpp"
 #include "mc_command.hpp"
 #include "mpi/process_group.hpp"
 #include "prps/io/compare_outputs.hpp"
@@ -341,6 +342,8 @@ int run_cli(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A portable build hands over to its faster twin first (before MPI or anything else starts).
+  prps::cli::dispatch_to_faster_build(argv);
   // Nothing escapes: argument-definition or MPI start-up failures are internal errors too.
   try {
     return run_cli(argc, argv);
