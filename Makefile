@@ -16,7 +16,7 @@ DEB_PACKAGES := build-essential cmake ninja-build ccache pkg-config \
   libopenmpi-dev openmpi-bin \
   chromium help2man
 
-.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy install deb
+.PHONY: deps configure build run test bench format clean test-asan fuzz fuzz-ci fuzz-long tidy install deb package-build
 
 # Install only the packages that are missing; non-interactive so CI and fresh machines never block.
 deps:
@@ -52,12 +52,6 @@ configure: deps
 build: configure
 	$(CCACHE_ENV) cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# Install the command, library, CMake package, Python module, man page and share/prps (issue 18):
-#   make install                 # into /usr/local (as root)
-#   make install PREFIX=$HOME/.local
-PREFIX ?= /usr/local
-install: build
-	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
 
 # The Debian package, built by CPack from the install rules in its own portable build:
 # $(PACKAGE_DIR)/prps_<version>_amd64.deb (install with `apt-get install ./$(PACKAGE_DIR)/prps_*.deb`,
@@ -66,15 +60,24 @@ install: build
 # where the CPU has it (docs/performance.md, "Portable package"). The suite's package test
 # (tests/install/deb_package.sh) packages the native build, to stay quick.
 PACKAGE_DIR ?= build-package
-deb: deps
+package-build: deps
 	@mpi=$$(command -v mpicxx > /dev/null && echo ON || echo OFF); \
 	if [ ! -f $(PACKAGE_DIR)/build.ninja ]; then \
 	  cmake -S . -B $(PACKAGE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) \
 	    -DPRPS_WITH_MPI=$$mpi -DPRPS_ARCH=x86-64-v2 -DPRPS_DISPATCH_ARCH=x86-64-v3 \
-	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF -DCMAKE_INSTALL_PREFIX=/usr; \
+	    -DPRPS_BUILD_TESTS=OFF -DPRPS_BUILD_BENCH=OFF; \
 	fi
 	$(CCACHE_ENV) cmake --build $(PACKAGE_DIR) -j $(JOBS)
+deb: package-build
 	cd $(PACKAGE_DIR) && cpack -G DEB
+
+# Install the command, library, CMake package, Python module, man page and share/prps (issue 18),
+# from the same portable build as the package:
+#   make install                 # into /usr/local (as root)
+#   make install PREFIX=$HOME/.local
+PREFIX ?= /usr/local
+install: package-build
+	cmake --install $(PACKAGE_DIR) --prefix $(PREFIX)
 
 # Build, then simulate the default scenario and write the time history, summary and plots.
 # The paper's studies (scenarios/studies/) run next to it, into $(RESULTS)/studies/, for Figs. 4-8.

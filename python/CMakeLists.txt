@@ -21,14 +21,11 @@ set_target_properties(prps_python PROPERTIES OUTPUT_NAME _core
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py ${PRPS_PYTHON_DIR}/prps/__init__.py
                COPYONLY)
 
-# Debian's /usr/bin/python3 reads /usr/lib/python3/dist-packages for packages and
-# /usr/local/lib/python3.X/dist-packages for local installs: `import prps` with no PYTHONPATH.
-if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
-  set(PRPS_PYTHON_DEFAULT lib/python3/dist-packages)
-else()
-  set(PRPS_PYTHON_DEFAULT
-      lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
-endif()
+# Debian's /usr/bin/python3 reads both /usr/lib/python3.X/dist-packages and
+# /usr/local/lib/python3.X/dist-packages, so one relative path serves the package (/usr) and
+# `make install` (/usr/local, chosen at install time): `import prps` with no PYTHONPATH. The
+# module is built for this interpreter version (X), which the path names.
+set(PRPS_PYTHON_DEFAULT lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
 # -DPRPS_PYTHON_INSTALL_DIR=... (relative to the prefix) overrides it.
 if(NOT PRPS_PYTHON_INSTALL_DIR)
   set(PRPS_PYTHON_INSTALL_DIR ${PRPS_PYTHON_DEFAULT})
