@@ -77,6 +77,9 @@ deb: package-build
 #   make install PREFIX=$HOME/.local
 PREFIX ?= /usr/local
 install: package-build
+	@# Checked first, so an unwritable prefix fails with one clear line and installs nothing.
+	@mkdir -p "$(PREFIX)" 2> /dev/null && test -w "$(PREFIX)" || { \
+	  echo "error: cannot write to PREFIX=$(PREFIX): run as root, or give a prefix you own (make install PREFIX=\$$HOME/.local)" >&2; exit 2; }
 	cmake --install $(PACKAGE_DIR) --prefix $(PREFIX)
 
 # Build, then simulate the default scenario and write the time history, summary and plots.

@@ -20,6 +20,10 @@ set_target_properties(prps_python PROPERTIES OUTPUT_NAME _core
                                              LIBRARY_OUTPUT_DIRECTORY ${PRPS_PYTHON_DIR}/prps)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py ${PRPS_PYTHON_DIR}/prps/__init__.py
                COPYONLY)
+# Which interpreter the extension is built for, for __init__.py's message when another one
+# imports it.
+file(WRITE ${PRPS_PYTHON_DIR}/prps/_build.py
+     "PYTHON_VERSION = \"${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}\"\n")
 
 # Debian's /usr/bin/python3 reads both /usr/lib/python3.X/dist-packages and
 # /usr/local/lib/python3.X/dist-packages, so one relative path serves the package (/usr) and
@@ -32,7 +36,7 @@ if(NOT PRPS_PYTHON_INSTALL_DIR)
 endif()
 set(PRPS_PYTHON_INSTALL_DIR ${PRPS_PYTHON_INSTALL_DIR} PARENT_SCOPE)  # for the install test
 install(TARGETS prps_python LIBRARY DESTINATION ${PRPS_PYTHON_INSTALL_DIR}/prps)
-install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/src/prps/__init__.py ${PRPS_PYTHON_DIR}/prps/_build.py
         DESTINATION ${PRPS_PYTHON_INSTALL_DIR}/prps)
 
 if(PRPS_BUILD_TESTS)

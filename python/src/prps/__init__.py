@@ -12,7 +12,23 @@ Everything is implemented in C++ (prps._core); this file only re-exports it (and
 table type of monte_carlo).
 """
 
-from ._core import (  # noqa: F401
+try:
+    from . import _core
+except ImportError as error:
+    # The compiled module is built for one interpreter version; say which, instead of
+    # "No module named prps._core".
+    import sys
+
+    from ._build import PYTHON_VERSION
+
+    raise ImportError(
+        f"prps: its compiled module prps._core was built for Python {PYTHON_VERSION} and cannot "
+        f"be loaded by this Python {sys.version_info[0]}.{sys.version_info[1]} "
+        f"({sys.executable}): run it with the interpreter it was built for (Debian: "
+        f"/usr/bin/python3), or rebuild prps with -DPython_EXECUTABLE={sys.executable}"
+    ) from error
+
+from ._core import (  # noqa: E402, F401
     DynamicsError,
     Q_NAMES,
     Result,
@@ -26,7 +42,7 @@ from ._core import (  # noqa: F401
     simulate,
 )
 
-from ._core import _monte_carlo_table
+from ._core import _monte_carlo_table  # noqa: E402
 
 
 def monte_carlo(campaign_path, threads=0):
