@@ -81,10 +81,6 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
     prps::cli::CliRunWatcher watcher(stream, sc.run.end_time_s, stderr);
     r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &watcher);
     watcher.finish();
-    constexpr std::string_view kInterrupted = "interrupted";
-    if (r.status == prps::sim::RunStatus::kInterrupted && r.message.starts_with(kInterrupted)) {
-      r.message.insert(kInterrupted.size(), fmt::format(" by {}", prps::cli::StopSignals::name()));
-    }
     // The history and the summary are written even when a second signal is on its way.
     stream.finish();
     prps::io::write_file_atomically(json, prps::io::run_summary(sc, r, wall_time).dump(2) + "\n");
@@ -143,7 +139,7 @@ int eom_command(const std::string& scenario_file, const std::string& state_file,
 
 int modes_command(const std::string& scenario_file, std::optional<double> t,
                   std::optional<double> altitude_m, bool json) {
-  prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
+  const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
   print_warnings(sc);
   std::vector<std::string> dropped;
   const prps::system::PrpsModel model(prps::sim::linearisable_params(sc.params, dropped));
@@ -151,21 +147,9 @@ int modes_command(const std::string& scenario_file, std::optional<double> t,
     std::cerr << "note: linearised without " << d
               << " (a relay at zero angle of attack; [aero] zero_alpha_fade_deg keeps it smooth)\n";
   }
-  // The first guess: where the scenario's own run ends (its swings mostly decayed), at the
-  // scenario's initial altitude (or --altitude); the run's start if the run fails.
-  const int x0 = prps::system::dispatch_layout(model.layout(),
-                                               [](auto l) { return decltype(l)::kTranslation; });
-  prps::sim::RunSettings settle = sc.run;
-  settle.record_history = false;
-  const prps::sim::RunResult r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, settle);
-  const bool settled =
-      r.status == prps::sim::RunStatus::kCompleted || r.status == prps::sim::RunStatus::kGround;
-  prps::sim::StateVector q_guess = settled ? r.q_final : sc.q0;
-  const prps::sim::StateVector u_guess = settled ? r.u_final : sc.u0;
-  q_guess[x0] = altitude_m.value_or(sc.q0[x0]);
-  // After every inflation stage by default: the run's end.
-  const prps::sim::TrimState trim =
-      prps::sim::steady_descent(model, q_guess, u_guess, t.value_or(sc.run.end_time_s));
+  // At the scenario's initial altitude and, by default, after every inflation stage (its end).
+  const prps::sim::TrimState trim = prps::sim::settled_descent(
+      model, sc.q0, sc.u0, sc.integrator, sc.run, altitude_m, t.value_or(sc.run.end_time_s));
   const prps::sim::ModeAnalysis modes = prps::sim::linear_modes(model, trim);
   if (json) {
     std::cout << prps::io::modes_json(model, modes).dump(2) << "\n";

@@ -1,19 +1,13 @@
 #include "run_watcher.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "stop_signals.hpp"
 
 namespace prps::cli {
 
 CliRunWatcher::CliRunWatcher(io::HistoryStream& stream, double end_time_s, std::FILE* progress)
-    : stream_(stream),
-      end_time_s_(end_time_s),
-      out_(progress),
-      tty_(::isatty(::fileno(progress)) != 0),
-      start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {}
+    : stream_(stream), end_time_s_(end_time_s), line_(progress) {}
 
 void CliRunWatcher::columns(const std::vector<sim::Column>& columns) {
   stream_.columns(columns);
@@ -32,21 +26,18 @@ std::string CliRunWatcher::format(double t_s, double end_time_s, double altitude
 bool CliRunWatcher::proceed(double t_s, double altitude_m, long steps) {
   if (StopSignals::requested().load(std::memory_order_relaxed)) return false;
   // The clock is read every 256 steps (~0.1-1 ms of simulation), the line drawn 5 times a second.
-  if (!tty_ || steps % 256 != 0) return true;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_draw_ < std::chrono::milliseconds(200)) return true;
-  last_draw_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  std::fprintf(out_, "\r%s\033[K",
-               format(t_s, end_time_s_, altitude_m, static_cast<double>(steps) / elapsed).c_str());
-  std::fflush(out_);
-  drawn_ = true;
+  if (steps % 256 != 0 || !line_.due()) return true;
+  line_.draw(format(t_s, end_time_s_, altitude_m, static_cast<double>(steps) / line_.elapsed_s()));
   return true;
 }
 
+const char* CliRunWatcher::stop_cause() const {
+  const char* name = StopSignals::name();
+  return *name ? name : nullptr;
+}
+
 void CliRunWatcher::finish() {
-  if (drawn_) std::fputs("\r\033[K", out_);
-  drawn_ = false;
+  line_.clear();
 }
 
 }  // namespace prps::cli

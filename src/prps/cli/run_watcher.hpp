@@ -1,10 +1,11 @@
 #pragma once
 // What `prps run` does while the simulation flies: streams the history to disk, draws a progress
 // line on a terminal and stops at SIGINT/SIGTERM (stop_signals.hpp).
-#include <chrono>
 #include <cstdio>
+#include <string>
 
 #include "prps/io/history_stream.hpp"
+#include "prps/mc/progress.hpp"
 #include "prps/sim/simulation.hpp"
 
 namespace prps::cli {
@@ -16,7 +17,9 @@ class CliRunWatcher : public sim::RunWatcher {
   void columns(const std::vector<sim::Column>& columns) override;
   void row(const double* values) override;
   bool proceed(double t_s, double altitude_m, long steps) override;
-  /// Ends the progress line.
+  /// The signal that stopped the run ("SIGINT", "SIGTERM").
+  const char* stop_cause() const override;
+  /// Erases the progress line.
   void finish();
 
   /// The progress text, e.g. "run t = 12.30 / 300 s  altitude 1234.5 m  45000 steps/s".
@@ -25,10 +28,7 @@ class CliRunWatcher : public sim::RunWatcher {
  private:
   io::HistoryStream& stream_;
   double end_time_s_;
-  std::FILE* out_;
-  bool tty_;
-  bool drawn_ = false;
-  std::chrono::steady_clock::time_point start_, last_draw_;
+  mc::ProgressLine line_;
 };
 
 }  // namespace prps::cli

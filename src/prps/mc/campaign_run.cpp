@@ -128,9 +128,7 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
   for (const RunRecord& r : records) ++report.status_counts[r.status];
 
   if (!report.complete) {
-    std::string text = partial_header(c);
-    for (const RunRecord& r : records) text += partial_row(c, r);
-    io::write_file_atomically(partial, text);
+    io::write_file_atomically(partial, partial_table_text(c, records));
     report.written.push_back(partial);
     return report;
   }

@@ -42,6 +42,12 @@ std::string partial_row(const Campaign& campaign, const RunRecord& record) {
   return fmt::format("{},{:016x}\n", row, row_checksum(row));
 }
 
+std::string partial_table_text(const Campaign& campaign, const std::vector<RunRecord>& records) {
+  std::string text = partial_header(campaign);
+  for (const RunRecord& r : records) text += partial_row(campaign, r);
+  return text;
+}
+
 PartialTable read_partial_table(const Campaign& c, const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot read '{}'", path));
@@ -97,9 +103,7 @@ PartialTableWriter::PartialTableWriter(const Campaign& campaign, const std::stri
                                        const std::vector<RunRecord>& records)
     : campaign_(campaign) {
   // Atomically first (the table may be the one just read for --resume), then appended to.
-  std::string text = partial_header(campaign);
-  for (const RunRecord& r : records) text += partial_row(campaign, r);
-  io::write_file_atomically(path, text);
+  io::write_file_atomically(path, partial_table_text(campaign, records));
   file_ = std::fopen(path.c_str(), "ab");
   if (!file_) {
     throw std::runtime_error(fmt::format("cannot write '{}': {}", path, std::strerror(errno)));

@@ -18,6 +18,8 @@ std::uint64_t row_checksum(std::string_view text);
 
 std::string partial_header(const Campaign& campaign);
 std::string partial_row(const Campaign& campaign, const RunRecord& record);
+/// The whole table: the header and a row per record.
+std::string partial_table_text(const Campaign& campaign, const std::vector<RunRecord>& records);
 
 struct PartialTable {
   std::vector<RunRecord> records;  // in file order

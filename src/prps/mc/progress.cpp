@@ -23,19 +23,34 @@ std::string ProgressLine::format(long finished, long total, double elapsed_s) {
                      rate, std::ceil(eta_s));
 }
 
-void ProgressLine::update(long finished, long total) {
+bool ProgressLine::due() const {
+  return enabled_ && std::chrono::steady_clock::now() - last_ >= std::chrono::milliseconds(200);
+}
+
+double ProgressLine::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void ProgressLine::draw(const std::string& text) {
   if (!enabled_) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (finished < total && now - last_ < std::chrono::milliseconds(200)) return;
-  last_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  std::fprintf(out_, "\r%s\033[K", format(finished, total, elapsed).c_str());
+  last_ = std::chrono::steady_clock::now();
+  std::fprintf(out_, "\r%s\033[K", text.c_str());
   std::fflush(out_);
   drawn_ = true;
 }
 
+void ProgressLine::update(long finished, long total) {
+  if (finished < total && !due()) return;
+  draw(format(finished, total, elapsed_s()));
+}
+
 void ProgressLine::finish() {
   if (enabled_ && drawn_) std::fputc('\n', out_);
+  drawn_ = false;
+}
+
+void ProgressLine::clear() {
+  if (enabled_ && drawn_) std::fputs("\r\033[K", out_);
   drawn_ = false;
 }
 

@@ -207,6 +207,21 @@ TrimState steady_descent(const system::PrpsModel& model, const StateVector& q_gu
   });
 }
 
+TrimState settled_descent(const system::PrpsModel& model, const StateVector& q0,
+                          const StateVector& u0, const IntegratorSettings& integrator,
+                          const RunSettings& run, std::optional<double> altitude_m, double t_s) {
+  RunSettings settle = run;
+  settle.record_history = false;
+  const RunResult r = simulate(model, q0, u0, integrator, settle);
+  const bool settled = r.status == RunStatus::kCompleted || r.status == RunStatus::kGround;
+  StateVector q = settled ? r.q_final : q0;
+  const StateVector& u = settled ? r.u_final : u0;
+  const int x0 =
+      system::dispatch_layout(model.layout(), [](auto l) { return decltype(l)::kTranslation; });
+  q[x0] = altitude_m.value_or(q0[x0]);
+  return steady_descent(model, q, u, t_s);
+}
+
 ModeAnalysis linear_modes(const system::PrpsModel& model, const TrimState& trim) {
   return system::dispatch_layout(
       model.layout(), [&](auto layout) { return modes_with<decltype(layout)>(model, trim); });

@@ -6,6 +6,7 @@
 // on the horizontal position, and on the altitude only through a density gradient much slower
 // than any mode), so the modes are those at the trim altitude.
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,11 +31,19 @@ struct TrimState {
 system::PrpsParams linearisable_params(const system::PrpsParams& params,
                                        std::vector<std::string>& dropped);
 
-/// Newton's method on udot = 0 for the coordinates other than the positions and for the CG
-/// velocity, from the guess (q, u) with its angles and rates zeroed; positions stay the guess's.
+/// A damped Newton (Levenberg-Marquardt) iteration on udot = 0 for the coordinates other than
+/// the positions and for the CG velocity, from the guess's coordinates and CG velocity (its
+/// rotation and extension rates zeroed, a packed riser paid out); positions stay the guess's.
 /// Throws std::runtime_error naming the residual when it does not converge.
 TrimState steady_descent(const system::PrpsModel& model, const StateVector& q_guess,
                          const StateVector& u_guess, double t_s);
+
+/// steady_descent from where the run from (q0, u0) ends (no rows recorded; its swings mostly
+/// decayed), or from (q0, u0) when that run fails, with the payload CG at `altitude_m` (unset:
+/// q0's altitude).
+TrimState settled_descent(const system::PrpsModel& model, const StateVector& q0,
+                          const StateVector& u0, const IntegratorSettings& integrator,
+                          const RunSettings& run, std::optional<double> altitude_m, double t_s);
 
 struct ModeComponent {
   std::string name;                // a coordinate (its speed's part is i*omega times it)

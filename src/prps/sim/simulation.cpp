@@ -296,7 +296,9 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   // The last output row's state, for a run that ends in an exception (with or without history).
   double last_output_t = 0.0;
   Y last_output_y = Y::Zero();
-  bool wall_time_exceeded = false;
+  // Why the observer or on_step stopped the run (kObserverStop), and the message to report.
+  RunStatus stop_status = RunStatus::kCompleted;
+  std::string stop_message;
   auto observer = [&](double t, const Y& y) {
     const system::WorkspaceOf<L>& ws_output = outputs.output(model, t, y);
     if (run.record_history) {
@@ -311,7 +313,9 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
     if (run.wall_time_limit_s &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
             *run.wall_time_limit_s) {
-      wall_time_exceeded = true;
+      stop_status = RunStatus::kWallTimeBudget;
+      stop_message = fmt::format("wall-clock budget of {} s used up at t = {:.6f} s",
+                                 *run.wall_time_limit_s, t);
       return false;
     }
     return true;
@@ -355,18 +359,21 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   result.u_final = u0;
   StallRule stall(run, y0[x0]);
   long accepted = 0;
-  bool stalled = false, interrupted = false;
   try {
     // Peaks at every accepted step, from the stage evaluation the integrator made there.
     auto on_step = [&](double t, const Y& y) {
       accumulate_peaks<L>(model, t, stages.last(), result.metrics);
       ++accepted;
       if (!stall.accept(t, y[x0], accepted)) {
-        stalled = true;
+        stop_status = RunStatus::kStalled;
+        stop_message = stall.message();
         return false;
       }
       if (watcher && !watcher->proceed(t, y[x0], accepted)) {
-        interrupted = true;
+        stop_status = RunStatus::kInterrupted;
+        const char* cause = watcher->stop_cause();
+        stop_message = fmt::format("interrupted{} at t = {:.6f} s",
+                                   cause ? fmt::format(" by {}", cause) : std::string(), t);
         return false;
       }
       return true;
@@ -404,18 +411,8 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         result.status = RunStatus::kCompleted;
         break;
       case StopReason::kObserverStop:
-        result.status = RunStatus::kCompleted;
-        if (wall_time_exceeded) {
-          result.status = RunStatus::kWallTimeBudget;
-          result.message = fmt::format("wall-clock budget of {} s used up at t = {:.6f} s",
-                                       *run.wall_time_limit_s, r.t);
-        } else if (stalled) {
-          result.status = RunStatus::kStalled;
-          result.message = stall.message();
-        } else if (interrupted) {
-          result.status = RunStatus::kInterrupted;
-          result.message = fmt::format("interrupted at t = {:.6f} s", r.t);
-        }
+        result.status = stop_status;
+        if (stop_status != RunStatus::kCompleted) result.message = stop_message;
         break;
       case StopReason::kTerminalEvent:
         terminal_event_status(r, psi_pay, L::kCanopyTwistLast, result);

@@ -53,6 +53,8 @@ class RunWatcher {
   virtual void row(const double* /*values*/) {}
   /// After every accepted step; returning false stops the run with kInterrupted.
   virtual bool proceed(double /*t_s*/, double /*altitude_m*/, long /*steps*/) { return true; }
+  /// What asked to stop, for the message ("interrupted by SIGTERM at t = ..."); null: unnamed.
+  virtual const char* stop_cause() const { return nullptr; }
 };
 
 /// How a run ended. `completed` and `ground` are successes.
