@@ -83,8 +83,7 @@ std::unique_ptr<Result> run_simulation(const EditableScenario& scenario) {
   {
     py::gil_scoped_release release;
     const io::Scenario& sc = r->scenario;
-    const system::PrpsModel model(sc.params);
-    r->run = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &watcher);
+    r->run = io::simulate_scenario(sc, &watcher);
     const sim::TimeHistory& h = r->run.history;
     const std::size_t n = h.columns().size();
     for (std::size_t j = 0; j < n; ++j)
@@ -113,8 +112,7 @@ double simulate_cpp_only_seconds(const EditableScenario& scenario, int repeats) 
   long steps = 0;
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < repeats; ++i) {
-    const system::PrpsModel model(sc.params);
-    steps += sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run).steps;
+    steps += io::simulate_scenario(sc).steps;
   }
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   // The step count keeps the loop observable; a run without steps would time nothing.
@@ -427,6 +425,27 @@ q_final and u_final are in SI (rad, rad/s, m, m/s) like summary["final"].)doc")
             return py::array_t<double>(r.run.u_final.size(), r.run.u_final.data());
           },
           "Final speeds, SI, in the order of Scenario.u_names (prps.U_NAMES for one canopy)")
+      .def_property_readonly(
+          "q_final_names",
+          [](const Result& r) {
+            return r.run.q_final_names.empty()
+                       ? system::state_names(system::PrpsModel(r.scenario.params)).q
+                       : r.run.q_final_names;
+          },
+          "Names of q_final: Scenario.q_names, or a staged sequence's last system's")
+      .def_property_readonly(
+          "u_final_names",
+          [](const Result& r) {
+            return r.run.u_final_names.empty()
+                       ? system::state_names(system::PrpsModel(r.scenario.params)).u
+                       : r.run.u_final_names;
+          },
+          "Names of u_final: Scenario.u_names, or a staged sequence's last system's")
+      .def_property_readonly(
+          "stages", [](const Result& r) { return to_python(io::stage_table(r.run.stages)); },
+          "A staged sequence's stage table (summary.json 'stages'): event, trigger, t_s, "
+          "altitude_m, speed_m_per_s, dynamic_pressure_Pa and each canopy's peak riser tension "
+          "in the stage; empty without [[event]] sections")
       .def_property_readonly(
           "summary",
           [](const Result& r) { return to_python(io::run_summary(r.scenario, r.run, true)); },

@@ -47,10 +47,11 @@ def test_run_matches_cli(name, tmp_path):
     header, values = parse_csv(cli_csv.decode())
     assert result.columns == header
     assert result.data.shape == values.shape
-    assert np.array_equal(result.data, values)
+    # NaN: a staged sequence's canopy that is not attached in that row.
+    assert np.array_equal(result.data, values, equal_nan=True)
     assert np.array_equal(result.time, values[:, 0])
     for j, column in enumerate(header):
-        assert np.array_equal(result[column], values[:, j]), column
+        assert np.array_equal(result[column], values[:, j], equal_nan=True), column
 
     cli_summary = load_json(tmp_path / "cli" / "summary.json")
     assert without_wall_time(result.summary) == without_wall_time(cli_summary)
@@ -58,8 +59,11 @@ def test_run_matches_cli(name, tmp_path):
     assert result.status == cli_summary["status"]
     assert result.message == cli_summary["message"]
     sc = prps.Scenario.load(f"scenarios/{name}")
-    assert list(result.q_final) == [cli_summary["final"]["q"][n] for n in sc.q_names]
-    assert list(result.u_final) == [cli_summary["final"]["u"][n] for n in sc.u_names]
+    if not result.stages:
+        assert result.q_final_names == sc.q_names and result.u_final_names == sc.u_names
+    assert list(result.q_final) == [cli_summary["final"]["q"][n] for n in result.q_final_names]
+    assert list(result.u_final) == [cli_summary["final"]["u"][n] for n in result.u_final_names]
+    assert result.stages == cli_summary.get("stages", [])
 
 
 @pytest.mark.parametrize("name", SCENARIOS)

@@ -45,6 +45,7 @@ int exit_code(prps::sim::RunStatus s) {
   switch (s) {
     case prps::sim::RunStatus::kCompleted:
     case prps::sim::RunStatus::kGround:
+    case prps::sim::RunStatus::kTriggered:  // a part of a sequence; a whole run never ends so
       return kOk;
     case prps::sim::RunStatus::kDiverged:
       return kDiverged;
@@ -69,7 +70,6 @@ void print_warnings(const prps::io::Scenario& sc) {
 int run_command(const std::string& scenario_file, const std::string& out_dir, bool wall_time) {
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
   print_warnings(sc);
-  const prps::system::PrpsModel model(sc.params);
   // The folder is made and the history opened before any work: an unwritable -o costs nothing.
   prps::io::ensure_output_folder(out_dir);
   const std::string csv = (std::filesystem::path(out_dir) / "history.csv").string();
@@ -79,7 +79,7 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
   {
     const prps::cli::StopSignals signals;
     prps::cli::CliRunWatcher watcher(stream, sc.run.end_time_s, stderr);
-    r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, &watcher);
+    r = prps::io::simulate_scenario(sc, &watcher);
     watcher.finish();
     // The history and the summary are written even when a second signal is on its way.
     stream.finish();
@@ -88,6 +88,7 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
   std::cout << fmt::format("{}: {} at t = {:.4f} s ({} steps, {} rejected, {:.3f} s wall)\n{}\n",
                            sc.name, prps::sim::to_string(r.status), r.t_final_s, r.steps,
                            r.rejected_steps, r.wall_time_s, r.message);
+  if (!r.stages.empty()) std::cout << prps::io::stage_table_text(r.stages);
   std::cout << fmt::format("wrote {} and {}\n", csv, json);
   return exit_code(r.status);
 }

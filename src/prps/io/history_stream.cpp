@@ -38,6 +38,18 @@ HistoryStream::~HistoryStream() {
 }
 
 void HistoryStream::columns(const std::vector<sim::Column>& columns) {
+  if (header_written_) {
+    // The table's columns grew (a staged sequence's canopy joined): start the file again, the
+    // caller sends every row so far under the new header.
+    buffer_.clear();
+    std::fclose(file_);
+    file_ = std::fopen(partial_path().c_str(), "wb");
+    if (!file_) {
+      failed_ = true;
+      return;
+    }
+  }
+  header_written_ = true;
   scales_ = output_column_scales(columns);
   buffer_ += history_csv_header(columns);
   write_buffer();
@@ -63,7 +75,7 @@ void HistoryStream::write_buffer() {
 
 void HistoryStream::finish() {
   write_buffer();
-  const bool closed = std::fclose(file_) == 0;
+  const bool closed = file_ && std::fclose(file_) == 0;
   file_ = nullptr;
   if (failed_ || !closed) {
     throw std::runtime_error(

@@ -20,7 +20,8 @@ class HistoryStream {
   HistoryStream(const HistoryStream&) = delete;
   HistoryStream& operator=(const HistoryStream&) = delete;
 
-  /// The header line; call once, before the rows.
+  /// The header line, before the rows; called again, the file starts over with the new header
+  /// (the caller then sends every row again: a staged sequence whose table gained columns).
   void columns(const std::vector<sim::Column>& columns);
   /// One row of SI values, in the columns' order (the bytes history_csv writes for it).
   void row(const double* values);
@@ -40,6 +41,7 @@ class HistoryStream {
   std::string buffer_;
   std::chrono::steady_clock::time_point last_flush_;
   bool failed_ = false;
+  bool header_written_ = false;
 };
 
 }  // namespace prps::io

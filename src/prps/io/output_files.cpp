@@ -128,6 +128,41 @@ nlohmann::json named_values(const std::vector<sim::Column>& columns, std::size_t
   return j;
 }
 
+nlohmann::json stage_table(const std::vector<sim::StageRecord>& stages) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const sim::StageRecord& st : stages) {
+    nlohmann::json canopies = nlohmann::json::array();
+    for (const auto& c : st.canopies) {
+      canopies.push_back({{"name", c.name},
+                          {"peak_riser_tension_N", c.peak_riser_tension_N},
+                          {"t_peak_riser_tension_s", c.t_peak_riser_tension_s}});
+    }
+    out.push_back({{"event", st.event},
+                   {"trigger", st.trigger},
+                   {"t_s", st.t_s},
+                   {"altitude_m", st.altitude_m},
+                   {"speed_m_per_s", st.speed_m_per_s},
+                   {"dynamic_pressure_Pa", st.dynamic_pressure_Pa},
+                   {"canopies", canopies}});
+  }
+  return out;
+}
+
+std::string stage_table_text(const std::vector<sim::StageRecord>& stages) {
+  std::string out = fmt::format("{:<28} {:>9} {:>9} {:>8} {:>8}  {}\n", "stage (event)", "t [s]",
+                                "alt [m]", "V [m/s]", "q [Pa]", "peak riser tension [kN] at t [s]");
+  for (const sim::StageRecord& st : stages) {
+    std::string peaks;
+    for (const auto& c : st.canopies) {
+      peaks += fmt::format("{}{} {:.1f} @ {:.2f}", peaks.empty() ? "" : ", ", c.name,
+                           c.peak_riser_tension_N / 1e3, c.t_peak_riser_tension_s);
+    }
+    out += fmt::format("{:<28} {:>9.3f} {:>9.1f} {:>8.2f} {:>8.0f}  {}\n", st.event, st.t_s,
+                       st.altitude_m, st.speed_m_per_s, st.dynamic_pressure_Pa, peaks);
+  }
+  return out;
+}
+
 nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& result,
                            bool include_wall_time) {
   nlohmann::json s;
@@ -137,21 +172,34 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   s["status"] = sim::to_string(result.status);
   s["message"] = result.message;
   // The history's first columns are t, q and u, named for the model's layout.
+  // A staged sequence names them itself (its last part's layout).
   const auto& columns = result.history.columns();
+  const auto named = [](const std::vector<std::string>& names, const sim::StateVector& values) {
+    nlohmann::json j = nlohmann::json::object();
+    for (Eigen::Index i = 0; i < values.size(); ++i)
+      j[names[static_cast<std::size_t>(i)]] = values[i];
+    return j;
+  };
+  const bool sequence = !result.q_final_names.empty();
   s["final"] = {{"t_s", result.t_final_s},
-                {"q", named_values(columns, 1, result.q_final)},
-                {"u", named_values(columns, 1 + result.q_final.size(), result.u_final)},
+                {"q", sequence ? named(result.q_final_names, result.q_final)
+                               : named_values(columns, 1, result.q_final)},
+                {"u", sequence ? named(result.u_final_names, result.u_final)
+                               : named_values(columns, 1 + result.q_final.size(), result.u_final)},
                 {"units", "SI: rad, rad/s, m, m/s"}};
   // Extrema of every recorded column, in the CSV's units, with the times they occur.
   nlohmann::json extrema = nlohmann::json::object();
   const auto& h = result.history;
   const auto& cols = h.columns();
   for (std::size_t j = 1; j < cols.size() && h.rows() > 0; ++j) {
-    std::size_t imin = 0, imax = 0;
-    for (std::size_t i = 1; i < h.rows(); ++i) {
-      if (h.at(i, j) < h.at(imin, j)) imin = i;
-      if (h.at(i, j) > h.at(imax, j)) imax = i;
+    // NaN marks the rows where a staged sequence's canopy is not attached.
+    std::size_t imin = h.rows(), imax = h.rows();
+    for (std::size_t i = 0; i < h.rows(); ++i) {
+      if (std::isnan(h.at(i, j))) continue;
+      if (imin == h.rows() || h.at(i, j) < h.at(imin, j)) imin = i;
+      if (imax == h.rows() || h.at(i, j) > h.at(imax, j)) imax = i;
     }
+    if (imin == h.rows()) continue;
     const double k = output_column_scale(cols[j]);
     extrema[output_column_name(cols[j])] = {{"min", h.at(imin, j) * k},
                                             {"t_min_s", h.at(imin, 0)},
@@ -165,10 +213,14 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
                           {"output_rows", h.rows()}};
   if (include_wall_time) stats["wall_time_s"] = result.wall_time_s;
   s["statistics"] = stats;
+  const auto canopy_name = [&](int leg) {
+    const auto i = static_cast<std::size_t>(leg);
+    return sequence ? result.canopy_names[i] : scenario.params.legs[i].name;
+  };
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : result.events) {
     nlohmann::json ev = {{"name", e.name}, {"kind", sim::to_string(e.kind)}, {"t_s", e.t_s}};
-    if (e.leg >= 0) ev["canopy"] = scenario.params.legs[static_cast<std::size_t>(e.leg)].name;
+    if (e.leg >= 0) ev["canopy"] = canopy_name(e.leg);
     events.push_back(ev);
   }
   s["events"] = events;
@@ -237,15 +289,23 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   }
   // The system's layout and every canopy's own peaks and stage times; `suffix` is what the
   // canopy's history columns carry ("" for the one-canopy form).
-  const std::size_t n = scenario.params.legs.size();
-  const bool one_canopy = n == 1 && scenario.params.attachment == system::AttachmentForm::kPayload;
+  const std::size_t n = sequence ? result.canopy_names.size() : scenario.params.legs.size();
+  const bool one_canopy = n == 1 &&
+                          scenario.params.attachment == system::AttachmentForm::kPayload &&
+                          !scenario.params.name_canopies;
   s["layout"] = {
       {"canopies", n},
+      {"sequence", sequence},
       {"attachment",
        scenario.params.attachment == system::AttachmentForm::kPayload ? "payload" : "confluence"}};
   nlohmann::json canopies = nlohmann::json::array();
-  for (std::size_t i = 0; i < n && i < m.canopies.size(); ++i) {
-    const sim::CanopyMetrics& c = m.canopies[i];
+  for (std::size_t k = 0; k < n && k < m.canopies.size(); ++k) {
+    const sim::CanopyMetrics& c = m.canopies[k];
+    // A sequence's metrics come in the order its canopies were attached; events go by name.
+    int i = static_cast<int>(k);
+    for (std::size_t j = 0; sequence && j < result.canopy_names.size(); ++j) {
+      if (result.canopy_names[j] == c.name) i = static_cast<int>(j);
+    }
     canopies.push_back(
         {{"name", c.name},
          {"suffix", one_canopy ? std::string() : "_" + c.name},
@@ -258,9 +318,10 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
          {"line_stretch_dynamic_pressure_Pa", finite_or_null(c.line_stretch_dynamic_pressure_Pa)},
          {"opening_load_factor", finite_or_null(c.opening_load_factor)},
          {"alpha_limited_rows", c.alpha_limited_rows},
-         {"event_times", event_times(static_cast<int>(i))}});
+         {"event_times", event_times(i)}});
   }
   s["canopies"] = canopies;
+  if (sequence) s["stages"] = stage_table(result.stages);
   return s;
 }
 

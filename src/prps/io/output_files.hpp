@@ -41,8 +41,13 @@ std::vector<double> output_column_scales(const std::vector<sim::Column>& columns
 void append_history_csv_row(std::string& out, const double* values,
                             const std::vector<double>& scales);
 
+/// A staged sequence's stage table (summary.json "stages") and its console form.
+nlohmann::json stage_table(const std::vector<sim::StageRecord>& stages);
+std::string stage_table_text(const std::vector<sim::StageRecord>& stages);
+
 /// The run summary: scenario, status, final state, extrema of every column, run statistics and
-/// events. `include_wall_time` = false omits the only non-deterministic field.
+/// events (a staged sequence's stage table too). `include_wall_time` = false omits the only
+/// non-deterministic field.
 nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& result,
                            bool include_wall_time = true);
 

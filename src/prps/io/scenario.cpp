@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string_view>
@@ -10,6 +11,9 @@
 #include <vector>
 
 #include <fmt/format.h>
+
+#include "prps/io/sequence_reader.hpp"
+#include "prps/system/state_mapping.hpp"
 
 namespace prps::io {
 
@@ -535,10 +539,33 @@ Vec3 read_attachment(TableReader& t, const system::PayloadParams& payload) {
   return r;
 }
 
+// A canopy's initial state as a scenario gives it: angles by axis (state_mapping.hpp), read into
+// the paper's indexes of a scratch state.
+system::LegState leg_state(const sim::StateVector& q, const sim::StateVector& u) {
+  system::LegState s;
+  for (int a = 0; a < 2; ++a) {
+    s.riser_angles_rad[a] = q[system::kThetaRiser + a];
+    s.riser_rates_rad_per_s[a] = u[system::kThetaRiser + a];
+  }
+  for (int a = 0; a < 3; ++a) {
+    s.canopy_angles_rad[a] = q[system::kThetaPar + a];
+    s.canopy_rates_rad_per_s[a] = u[system::kThetaPar + a];
+  }
+  s.length_m = q[system::kLRiser];
+  s.length_rate_m_per_s = u[system::kLRiser];
+  return s;
+}
+
+// Most canopies a staged sequence may declare (at most kMaxCanopies attached at once): Orion's
+// has eight (two drogues, three pilots, three mains).
+constexpr std::size_t kMaxSequenceCanopies = 16;
+
 // The cluster form: [payload], optional [system] attachment and [confluence], [[canopy]]
 // sections (each with its riser, mass model, inflation, aerodynamics, initial state and
-// deployment), [initial] with the payload's state.
-void read_cluster(TableReader& root, Scenario& sc) {
+// deployment), [initial] with the payload's state. With a sequence (`stowed`: the canopies its
+// events deploy), every canopy goes into `legs` and only the others are attached at t = 0.
+void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* stowed,
+                  std::vector<sim::SequenceLeg>* legs) {
   system::PrpsParams& p = sc.params;
   {
     TableReader t = root.table_or_empty("system");
@@ -549,95 +576,124 @@ void read_cluster(TableReader& root, Scenario& sc) {
   }
   const bool confluence = p.attachment == system::AttachmentForm::kConfluence;
   read_payload(root.table("payload"), p, false);
-  std::vector<TableReader> canopies =
-      root.tables("canopy", 1, static_cast<std::size_t>(system::kMaxCanopies));
-  p.legs.assign(canopies.size(), system::LegParams{});
-  const system::LayoutId id{static_cast<int>(canopies.size()), p.attachment};
-  system::dispatch_layout(id, [&](auto layout) {
-    using L = decltype(layout);
-    sc.q0 = sim::StateVector::Zero(L::kNq);
-    sc.u0 = sim::StateVector::Zero(L::kNu);
-    {
-      TableReader initial = root.table("initial");
-      std::vector<InitialEntry> entries;
-      for (int i = 0; i < 3; ++i) {
-        entries.push_back({system::kThetaPay + i, L::kPayloadRotation + i});
-        entries.push_back({system::kX0 + i, L::kTranslation + i});
-      }
-      read_initial_entries(initial, entries, sc.q0, sc.u0);
-      check_payload_attitude(initial, sc.q0[L::kPayloadRotation + 1]);
-      initial.finish();
+  std::vector<TableReader> canopies = root.tables(
+      "canopy", 1, stowed ? kMaxSequenceCanopies : static_cast<std::size_t>(system::kMaxCanopies));
+  // Layout-free parts of the initial state (state_mapping.hpp), in the paper's indexes first.
+  system::SystemState start;
+  {
+    TableReader initial = root.table("initial");
+    sim::StateVector q = sim::StateVector::Zero(system::kNq), u = q;
+    std::vector<InitialEntry> entries;
+    for (int i = 0; i < 3; ++i) {
+      entries.push_back({system::kThetaPay + i, system::kThetaPay + i});
+      entries.push_back({system::kX0 + i, system::kX0 + i});
     }
-    if constexpr (L::kConfluence) {
-      TableReader c = root.table("confluence");
-      p.confluence.r_J1_O1_B1_m = read_attachment(c, p.payload);
-      read_riser(c.table("riser"), p.confluence.riser);
-      TableReader initial = c.table_or_empty("initial");
-      const double l0 = p.confluence.riser.unstretched_length_m;
-      read_initial_entries(initial,
-                           {{system::kThetaRiser, L::kConfluenceRotation},
-                            {system::kPsiRiser, L::kConfluenceRotation + 1},
-                            {system::kLRiser, L::kConfluenceExtension, l0}},
-                           sc.q0, sc.u0);
-      check_rigid_start(initial, p.confluence.riser, sc.u0[L::kConfluenceExtension]);
-      initial.finish();
-      c.finish();
-    } else if (root.has("confluence")) {
-      root.fail("confluence", "only with [system] attachment = \"confluence\"");
+    read_initial_entries(initial, entries, q, u);
+    check_payload_attitude(initial, q[system::kPsiPay]);
+    initial.finish();
+    start.payload_angles_rad = q.segment<3>(system::kThetaPay);
+    start.w_NB1_B1_rad_per_s = u.segment<3>(system::kThetaPay);
+    start.r_NO1_N_m = q.segment<3>(system::kX0);
+    start.v_NO1_N_m_per_s = u.segment<3>(system::kX0);
+  }
+  if (confluence) {
+    TableReader c = root.table("confluence");
+    p.confluence.r_J1_O1_B1_m = read_attachment(c, p.payload);
+    read_riser(c.table("riser"), p.confluence.riser);
+    TableReader initial = c.table_or_empty("initial");
+    const double l0 = p.confluence.riser.unstretched_length_m;
+    sim::StateVector q = sim::StateVector::Zero(system::kNq), u = q;
+    read_initial_entries(initial,
+                         {{system::kThetaRiser, system::kThetaRiser},
+                          {system::kPsiRiser, system::kPsiRiser},
+                          {system::kLRiser, system::kLRiser, l0}},
+                         q, u);
+    check_rigid_start(initial, p.confluence.riser, u[system::kLRiser]);
+    start.confluence_q = {q[system::kThetaRiser], q[system::kPsiRiser], q[system::kLRiser]};
+    start.confluence_u = {u[system::kThetaRiser], u[system::kPsiRiser], u[system::kLRiser]};
+    initial.finish();
+    c.finish();
+  } else if (root.has("confluence")) {
+    root.fail("confluence", "only with [system] attachment = \"confluence\"");
+  }
+  p.legs.clear();
+  std::set<std::string> names;
+  for (TableReader& t : canopies) {
+    system::LegParams leg;
+    leg.name = read_canopy_name(t);
+    if (!names.insert(leg.name).second) {
+      t.fail("name", fmt::format("canopy name \"{}\" is used by an earlier [[canopy]]; names "
+                                 "must be unique",
+                                 leg.name));
     }
-    std::set<std::string> names;
-    for (int i = 0; i < L::kCanopies; ++i) {
-      TableReader& t = canopies[i];
-      system::LegParams& leg = p.legs[i];
-      leg.name = read_canopy_name(t);
-      if (!names.insert(leg.name).second) {
-        t.fail("name", fmt::format("canopy name \"{}\" is used by an earlier [[canopy]]; names "
-                                   "must be unique",
-                                   leg.name));
+    if (confluence) {
+      if (t.has("attachment_m")) {
+        t.fail("attachment_m",
+               "the legs of the confluence form start at the confluence point; set the "
+               "attachment of [confluence] instead");
       }
+    } else {
+      leg.r_J1_O1_B1_m = read_attachment(t, p.payload);
+    }
+    read_riser(t.table("riser"), leg.riser);
+    const bool deployed_later = stowed && stowed->count(leg.name) > 0;
+    read_parachute(t, "geometry", leg.parachute);
+    sim::StateVector q = sim::StateVector::Zero(system::kNq), u = q;
+    TableReader initial = t.table_or_empty("initial");
+    std::vector<InitialEntry> entries{
+        {system::kLRiser, system::kLRiser, leg.riser.unstretched_length_m}};
+    for (int a = 0; a < 2; ++a)
+      entries.push_back({system::kThetaRiser + a, system::kThetaRiser + a});
+    for (int a = 0; a < 3; ++a) entries.push_back({system::kThetaPar + a, system::kThetaPar + a});
+    read_initial_entries(initial, entries, q, u);
+    check_rigid_start(initial, leg.riser, u[system::kLRiser]);
+    if (t.has("deployment")) {
       if (confluence) {
-        if (t.has("attachment_m")) {
-          t.fail("attachment_m",
-                 "the legs of the confluence form start at the confluence point; set the "
-                 "attachment of [confluence] instead");
-        }
-      } else {
-        leg.r_J1_O1_B1_m = read_attachment(t, p.payload);
+        t.fail("deployment", "deployment from the payload needs the payload attachment form");
       }
-      read_riser(t.table("riser"), leg.riser);
-      read_parachute(t, "geometry", leg.parachute);
-      const int ext = L::riser_extension(i);
-      TableReader initial = t.table_or_empty("initial");
-      std::vector<InitialEntry> entries{{system::kLRiser, ext, leg.riser.unstretched_length_m}};
-      for (int a = 0; a < 2; ++a)
-        entries.push_back({system::kThetaRiser + a, L::riser_rotation(i) + a});
-      for (int a = 0; a < 3; ++a) entries.push_back({system::kThetaPar + a, L::canopy_angle(i, a)});
-      read_initial_entries(initial, entries, sc.q0, sc.u0);
-      check_rigid_start(initial, leg.riser, sc.u0[ext]);
-      if (t.has("deployment")) {
-        if (confluence) {
-          t.fail("deployment", "deployment from the payload needs the payload attachment form");
-        }
-        read_deployment(t.table("deployment"), leg, ext, sc.q0, sc.u0);
-        for (const char* key : {"L_riser_m", "L_riser_dot_m_per_s"}) {
-          if (leg.deployment.enabled && initial.has(key)) {
-            initial.fail(key,
-                         "set by the canopy's [deployment] (initial_riser_length_m, "
-                         "ejection_speed_m_per_s)");
-          }
+      read_deployment(t.table("deployment"), leg, system::kLRiser, q, u);
+      for (const char* key : {"L_riser_m", "L_riser_dot_m_per_s"}) {
+        if (leg.deployment.enabled && initial.has(key)) {
+          initial.fail(key,
+                       "set by the canopy's [deployment] (initial_riser_length_m, "
+                       "ejection_speed_m_per_s)");
         }
       }
-      initial.finish();
-      t.finish();
     }
-  });
+    initial.finish();
+    t.finish();
+    system::LegState entry = leg_state(q, u);
+    if (legs) {
+      sim::SequenceLeg s;
+      s.params = leg;
+      s.entry = entry;
+      s.attached_at_start = !deployed_later;
+      // A deployed canopy's stages start at its located line stretch plus its
+      // line_stretch_time_s, which for it is that lag (docs/scenario.md).
+      if (deployed_later && leg.parachute.inflation) {
+        s.inflation_lag_s = leg.parachute.inflation->line_stretch_time_s;
+      }
+      legs->push_back(std::move(s));
+    }
+    if (!deployed_later) {
+      p.legs.push_back(std::move(leg));
+      start.legs.push_back(entry);
+    }
+  }
+  if (p.legs.empty() || p.legs.size() > static_cast<std::size_t>(system::kMaxCanopies)) {
+    root.fail("canopy",
+              fmt::format("{} canopies are attached at t = 0 (those no [[event]] deploys): "
+                          "expected 1 to {}",
+                          p.legs.size(), system::kMaxCanopies));
+  }
+  system::join_state({static_cast<int>(p.legs.size()), p.attachment}, start, sc.q0, sc.u0);
 }
 
 // Canopy-canopy contact of a cluster (CLUSTERS.md section 2): on by default with two or more
 // canopies; the canopies must not overlap at t = 0.
 void read_contact(TableReader& root, Scenario& sc) {
   system::ContactOptions& c = sc.params.contact;
-  const bool cluster = sc.params.legs.size() > 1;
+  const bool cluster = sc.params.legs.size() > 1 || (sc.sequence && sc.sequence->legs.size() > 1);
   if (!cluster) {
     if (root.has("contact")) root.fail("contact", "contact needs two or more [[canopy]] sections");
     return;
@@ -652,8 +708,14 @@ void read_contact(TableReader& root, Scenario& sc) {
   c.wake_shadowing = t.boolean_or("wake_shadowing", false);
   c.shadow_length_diameters = t.number_or("shadow_length_diameters", c.shadow_length_diameters, "",
                                           {0.0, 100.0, false, true});
+  // Every canopy that may be attached (a sequence's stowed ones too).
+  std::vector<system::LegParams> all = sc.params.legs;
+  if (sc.sequence) {
+    all.clear();
+    for (const sim::SequenceLeg& l : sc.sequence->legs) all.push_back(l.params);
+  }
   if (c.wake_shadowing) {
-    for (const system::LegParams& leg : sc.params.legs) {
+    for (const system::LegParams& leg : all) {
       if (!leg.parachute.canopy && !(leg.parachute.contact_radius_m > 0.0)) {
         t.fail("wake_shadowing",
                fmt::format("canopy '{}' has no size for the shadowing model: give it a "
@@ -664,8 +726,7 @@ void read_contact(TableReader& root, Scenario& sc) {
   }
   t.finish();
   if (!c.enabled) return;
-  for (std::size_t i = 0; i < sc.params.legs.size(); ++i) {
-    const system::LegParams& leg = sc.params.legs[i];
+  for (const system::LegParams& leg : all) {
     if (!leg.parachute.canopy && !(leg.parachute.contact_radius_m > 0.0)) {
       root.fail("contact", fmt::format("canopy '{}' has no size for the contact model: give it a "
                                        "[canopy.geometry] or contact_radius_m, or set [contact] "
@@ -673,6 +734,7 @@ void read_contact(TableReader& root, Scenario& sc) {
                                        leg.name));
     }
   }
+  if (sc.params.legs.size() < 2) return;
   // The contact spheres at t = 0.
   const system::PrpsModel model(sc.params);
   system::dispatch_layout(model.layout(), [&](auto layout) {
@@ -712,7 +774,14 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
     meta.finish();
   }
   read_environment(root.table_or_empty("environment"), sc.params.environment);
-  if (root.has("canopy")) {
+  std::optional<SequenceReading> sequence;
+  if (root.has("event")) {
+    if (!root.has("canopy")) {
+      root.fail("event", "a staged sequence needs [[canopy]] sections (each canopy named)");
+    }
+    sequence = read_events(root);
+  }
+  if (sequence) {
     for (const char* key : {"riser", "parachute", "deployment"}) {
       if (root.has(key)) {
         root.fail(key, fmt::format("[{}] is the one-canopy form; with [[canopy]] sections each "
@@ -720,7 +789,20 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
                                    key));
       }
     }
-    read_cluster(root, sc);
+    sc.sequence.emplace();
+    sc.sequence->events = sequence->events;
+    const std::set<std::string> stowed = deployed_canopies(*sequence);
+    read_cluster(root, sc, &stowed, &sc.sequence->legs);
+    sc.params.name_canopies = true;
+  } else if (root.has("canopy")) {
+    for (const char* key : {"riser", "parachute", "deployment"}) {
+      if (root.has(key)) {
+        root.fail(key, fmt::format("[{}] is the one-canopy form; with [[canopy]] sections each "
+                                   "canopy has its own",
+                                   key));
+      }
+    }
+    read_cluster(root, sc, nullptr, nullptr);
   } else {
     read_one_canopy(root, sc);
   }
@@ -729,6 +811,9 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   read_contact(root, sc);
   read_integrator(root.table_or_empty("integrator"), sc.integrator, sc.warnings);
   read_run(root.table("run"), sc.run, sc.integrator);
+  if (sequence) {
+    check_sequence(*sequence, sc.sequence->legs, sc.params.payload.mass_kg, sc.run, sc.warnings);
+  }
   // A run that stops at the ground cannot start there or below it (it would fly underground until
   // something else stopped it).
   const system::LayoutId layout{static_cast<int>(sc.params.legs.size()), sc.params.attachment};
@@ -742,6 +827,15 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   root.finish();
   root.finish_document();
   return sc;
+}
+
+sim::RunResult simulate_scenario(const Scenario& sc, sim::RunWatcher* watcher) {
+  if (sc.sequence) {
+    return sim::simulate_sequence(sc.params, *sc.sequence, sc.q0, sc.u0, sc.integrator, sc.run,
+                                  watcher);
+  }
+  const system::PrpsModel model(sc.params);
+  return sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run, watcher);
 }
 
 Scenario scenario_from_toml(std::string_view text, const std::string& name) {

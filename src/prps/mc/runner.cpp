@@ -129,8 +129,7 @@ RunRecord run_one(const Campaign& campaign, long index, sim::RunResult* result,
     io::Scenario sc = scenario_for_run(campaign, rec.sample);
     sc.run.record_history = result != nullptr;
     if (campaign.output_interval_s) sc.run.output_interval_s = *campaign.output_interval_s;
-    const system::PrpsModel model(sc.params);
-    sim::RunResult r = sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    sim::RunResult r = io::simulate_scenario(sc);
     rec.status = sim::to_string(r.status);
     rec.message = r.message;
     rec.outcomes = outcomes_of(r);

@@ -26,6 +26,7 @@ enum class EventKind {
   kStageEnd,       // ... and its ramp ends
   kCollapseStart,  // inflation failure "collapse"
   kCollapseEnd,
+  kTrigger,  // a StopCondition of the run (a staged sequence's trigger; `leg` holds its index)
 };
 
 /// A scalar event function and what to do when it crosses zero.

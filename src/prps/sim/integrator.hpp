@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -141,14 +142,16 @@ void validate(double t0, double t_end, const IntegratorSettings& s,
 }
 
 // Everything that happens between steps, shared by the methods: event detection and location,
-// output on the grid t0 + k dt, observer calls, and the bookkeeping of the result.
+// output on the grid origin + k dt after t0 (origin t0 unless given), observer calls, and the
+// bookkeeping of the result.
 template <int N, class Observer>
 class RunMonitor {
  public:
   RunMonitor(const std::vector<Event<N>>& events, double t0, double t_end, double output_interval_s,
-             double event_time_tol, Observer& observer, IntegrationResult<N>& result)
+             double output_origin, double event_time_tol, Observer& observer,
+             IntegrationResult<N>& result)
       : events_(events),
-        t0_(t0),
+        t0_(output_origin),
         t_end_(t_end),
         dt_out_(output_interval_s),
         event_time_tol_(event_time_tol),
@@ -158,6 +161,11 @@ class RunMonitor {
     pending_.resize(events.size());
     order_.resize(events.size());
     result_.events.reserve(std::min<std::size_t>(events.size() * 4, 64));
+    // The grid point before the first one after t0 (a grid anchored at an earlier origin).
+    if (dt_out_ > 0.0 && output_origin < t0) {
+      k_out_ = static_cast<long>(std::floor((t0 - output_origin) / dt_out_));
+      while (output_origin + static_cast<double>(k_out_ + 1) * dt_out_ <= t0) ++k_out_;
+    }
     advance_output();
   }
 
@@ -505,8 +513,9 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
 ///  - events: located on the step interpolant (DP45 dense output, RK4 cubic Hermite); terminal
 ///    ones stop the run at the located time, others are recorded and the run goes on.
 ///  - observer: bool(double t, const Vec<N>& y) (or void); called at t0, at every grid time
-///    t0 + k output_interval_s < t_end exactly (0 = no grid), at each event hit and at the final
-///    time; returning false stops the run with kObserverStop.
+///    origin + k output_interval_s in (t0, t_end) exactly (0 = no grid; origin = t0 unless
+///    `output_origin` is given: a run restarted at an event keeps its first part's grid), at
+///    each event hit and at the final time; returning false stops the run with kObserverStop.
 ///  - on_step: void or bool(double t, const Vec<N>& y), called after every accepted step that
 ///    the run goes on from (after its events and grid points), when the last right-side
 ///    evaluation was exactly rhs(t, y): both methods end a step with the derivative at the new
@@ -517,7 +526,8 @@ template <int N, class Rhs, class Observer, class OnStep>
 IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,
                                const IntegratorSettings& settings,
                                const std::vector<Event<N>>& events, double output_interval_s,
-                               Observer&& observer, OnStep&& on_step) {
+                               Observer&& observer, OnStep&& on_step,
+                               std::optional<double> output_origin = std::nullopt) {
   detail::validate(t0, t_end, settings, events, output_interval_s);
   IntegrationResult<N> result;
   result.t = t0;
@@ -529,7 +539,8 @@ IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_
     rhs(t, y, dydt);
   };
   detail::RunMonitor<N, std::remove_reference_t<Observer>> monitor(
-      events, t0, t_end, output_interval_s, settings.event_time_tol, observer, result);
+      events, t0, t_end, output_interval_s, output_origin.value_or(t0), settings.event_time_tol,
+      observer, result);
   if (detail::flag_nonfinite(y0, "initial state", t0, result)) return result;
   if (monitor.start(t0, y0)) return result;
   if (settings.method == Method::kRk4) {

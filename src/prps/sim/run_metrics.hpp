@@ -166,6 +166,10 @@ void line_stretch_metrics(int leg, const system::WorkspaceOf<L>& ws, RunMetrics&
 
 void finish_metrics(const system::PrpsModel& model, RunMetrics& m);
 
+/// C_k = peak riser tension / (q at line stretch x the full-open drag area C_A(0) S) of one
+/// canopy (CLUSTERS.md 5), NaN without a line stretch or aerodynamics.
+void opening_load_factor(const system::LegParams& leg, CanopyMetrics& c);
+
 /// The name of an event kind in outputs ("line_stretch", "ground", ...).
 const char* to_string(EventKind kind);
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string_view>
 
@@ -54,6 +55,8 @@ const char* to_string(RunStatus status) {
       return "stalled";
     case RunStatus::kInterrupted:
       return "interrupted";
+    case RunStatus::kTriggered:
+      return "triggered";
   }
   return "unknown";
 }
@@ -96,8 +99,19 @@ const char* to_string(EventKind kind) {
       return "collapse_start";
     case EventKind::kCollapseEnd:
       return "collapse_end";
+    case EventKind::kTrigger:
+      return "trigger";
   }
   return "event";
+}
+
+void opening_load_factor(const system::LegParams& leg, CanopyMetrics& c) {
+  const auto& aero = leg.parachute.aero;
+  const double q = c.line_stretch_dynamic_pressure_Pa;
+  c.opening_load_factor = std::numeric_limits<double>::quiet_NaN();
+  if (!aero || !(q > 0.0)) return;
+  const double cds = aero->coefficients.axial(0.0) * aero->ref_area_m2;  // full open, alpha 0
+  if (cds > 0.0) c.opening_load_factor = c.peak_riser_tension_N / (q * cds);
 }
 
 void finish_metrics(const system::PrpsModel& model, RunMetrics& m) {
@@ -109,12 +123,7 @@ void finish_metrics(const system::PrpsModel& model, RunMetrics& m) {
   m.peak_cluster_aero_load_factor =
       cluster_factor(m.peak_parachute_aero_force_N, m.peak_total_aero_force_N);
   for (std::size_t i = 0; i < m.canopies.size(); ++i) {
-    CanopyMetrics& c = m.canopies[i];
-    const auto& aero = model.leg(static_cast<int>(i)).parachute.aero;
-    const double q = c.line_stretch_dynamic_pressure_Pa;
-    if (!aero || !(q > 0.0)) continue;
-    const double cds = aero->coefficients.axial(0.0) * aero->ref_area_m2;  // full open, alpha 0
-    if (cds > 0.0) c.opening_load_factor = c.peak_riser_tension_N / (q * cds);
+    opening_load_factor(model.leg(static_cast<int>(i)), m.canopies[i]);
   }
 }
 
@@ -154,6 +163,20 @@ std::vector<Column> history_columns(const system::PrpsModel& model) {
 }
 
 namespace {
+
+template <class L>
+TriggerProbe probe_of(const system::PrpsModel& model, double t, const Vec<L::kNy>& y) {
+  TriggerProbe p;
+  p.t_s = t;
+  p.altitude_m = y[L::kTranslation];
+  const Vec3 v_air_N =
+      y.template segment<3>(L::kNq + L::kTranslation) - model.wind().velocity_N(p.altitude_m);
+  p.speed_m_per_s = v_air_N.norm();
+  p.dynamic_pressure_Pa =
+      0.5 * model.density(p.altitude_m).density_kg_per_m3 * v_air_N.squaredNorm();
+  for (int i = 0; i < L::kCanopies; ++i) p.riser_length_m[i] = y[L::riser_extension(i)];
+  return p;
+}
 
 // The equations of motion of a run, one type per formulation so the run loop is compiled for each
 // without a runtime switch in the right side: rhs for the integrator stages, output for a row.
@@ -235,7 +258,10 @@ void terminal_event_status(const IntegrationResult<NY>& r, int q_psi_pay, bool c
 class StallRule {
  public:
   explicit StallRule(const RunSettings& run, double x0_start)
-      : run_(run), lowest_m_(x0_start), window_start_s_(0.0) {}
+      : run_(run),
+        lowest_m_(run.stall_lowest_m_at_s ? run.stall_lowest_m_at_s->first : x0_start),
+        t_lowest_s_(run.stall_lowest_m_at_s ? run.stall_lowest_m_at_s->second : run.start_time_s),
+        window_start_s_(run.start_time_s) {}
 
   /// False, with the message set, once the run has stalled.
   bool accept(double t_s, double x0_m, long steps) {
@@ -266,11 +292,12 @@ class StallRule {
     return true;
   }
   const std::string& message() const { return message_; }
+  std::pair<double, double> lowest() const { return {lowest_m_, t_lowest_s_}; }
 
  private:
   const RunSettings& run_;
   double lowest_m_;
-  double t_lowest_s_ = 0.0;
+  double t_lowest_s_;
   double window_start_s_;
   std::string message_;
 };
@@ -285,7 +312,9 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   RunResult result;
   result.history = TimeHistory(history_columns_of<L>(model));
   const std::size_t expected_rows =
-      static_cast<std::size_t>(std::min(run.end_time_s / run.output_interval_s, 1e6)) + 2;
+      static_cast<std::size_t>(
+          std::min((run.end_time_s - run.start_time_s) / run.output_interval_s, 1e6)) +
+      2;
   if (run.record_history) result.history.reserve_rows(expected_rows);
   if (watcher) watcher->columns(result.history.columns());
 
@@ -330,6 +359,12 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
                       EventKind::kSeparation});
   }
   constexpr int x0 = L::kTranslation;
+  for (std::size_t k = 0; k < run.stop_conditions.size(); ++k) {
+    const StopCondition& c = run.stop_conditions[k];
+    events.push_back({c.name,
+                      [&model, &c](double t, const Y& y) { return c.g(probe_of<L>(model, t, y)); },
+                      +1, true, EventKind::kTrigger, static_cast<int>(k)});
+  }
   if (run.stop_at_ground) {
     events.push_back({to_string(EventKind::kGround), [](double, const Y& y) { return y[x0]; }, -1,
                       true, EventKind::kGround});
@@ -378,23 +413,31 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
       }
       return true;
     };
-    const IntegrationResult<NY> r = integrate(rhs, 0.0, y0, run.end_time_s, integrator, events,
-                                              run.output_interval_s, observer, on_step);
+    const IntegrationResult<NY> r =
+        integrate(rhs, run.start_time_s, y0, run.end_time_s, integrator, events,
+                  run.output_interval_s, observer, on_step, std::optional<double>(0.0));
     result.t_final_s = r.t;
     result.q_final = r.y.template head<NQ>();
     result.u_final = r.y.template tail<NU>();
     result.steps = r.steps;
     result.rejected_steps = r.rejected_steps;
     result.rhs_evaluations = r.rhs_evaluations;
-    for (const auto& hit : r.events) result.events.push_back({hit.kind, hit.leg, hit.name, hit.t});
+    for (const auto& hit : r.events) {
+      if (hit.kind == EventKind::kTrigger) continue;  // the sequence records its own events
+      result.events.push_back({hit.kind, hit.leg, hit.name, hit.t});
+    }
     // q at each canopy's line stretch: the located event of a riser that pays out, else the
     // schedule's line-stretch time of a riser taut from the start (t = 0, or its stage event).
     for (int i = 0; i < L::kCanopies && !result.metrics.canopies.empty(); ++i) {
       const bool pays_out = y0[L::riser_extension(i)] < model.leg(i).riser.unstretched_length_m;
       const double t_ls =
           model.inflation(i) ? model.inflation(i)->boundaries().line_stretch_s : 0.0;
-      if (!pays_out && t_ls <= 0.0) {
-        line_stretch_metrics<L>(i, outputs.output(model, 0.0, y0), result.metrics);
+      if (!pays_out && t_ls <= run.start_time_s) {
+        // Taut from the start: at t = 0 of a plain run; a part of a sequence that starts later
+        // leaves it to the part where the canopy's line stretch happened.
+        if (run.start_time_s == 0.0) {
+          line_stretch_metrics<L>(i, outputs.output(model, 0.0, y0), result.metrics);
+        }
         continue;
       }
       for (const auto& hit : r.events) {
@@ -415,6 +458,12 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         if (stop_status != RunStatus::kCompleted) result.message = stop_message;
         break;
       case StopReason::kTerminalEvent:
+        if (r.events.back().kind == EventKind::kTrigger) {
+          result.status = RunStatus::kTriggered;
+          result.stop_condition = r.events.back().leg;
+          result.message = fmt::format("{} at t = {:.9f} s", r.events.back().name, r.t);
+          break;
+        }
         terminal_event_status(r, psi_pay, L::kCanopyTwistLast, result);
         break;
       case StopReason::kMaxSteps:
@@ -447,9 +496,11 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
         fmt::format("a model left its domain after t = {:.6f} s: {}", last_output_t, e.what());
     keep_last_output();
   }
+  result.stall_lowest_m_at_s = stall.lowest();
   finish_metrics(model, result.metrics);
   // Every failure names its time and quantity above; add the stage of the descent it happened in.
-  if (result.status != RunStatus::kCompleted && result.status != RunStatus::kGround) {
+  if (result.status != RunStatus::kCompleted && result.status != RunStatus::kGround &&
+      result.status != RunStatus::kTriggered) {
     result.message += fmt::format(" [stage: {}]", stage_at(model, result.t_final_s));
   }
   result.wall_time_s =
@@ -458,6 +509,16 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
 }
 
 }  // namespace
+
+TriggerProbe trigger_probe(const system::PrpsModel& model, double t, const StateVector& q,
+                           const StateVector& u) {
+  return system::dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    Vec<L::kNy> y;
+    y << q, u;
+    return probe_of<L>(model, t, y);
+  });
+}
 
 RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const StateVector& u0,
                    const IntegratorSettings& integrator, const RunSettings& run,

@@ -1,8 +1,11 @@
 #pragma once
 // One PRPS simulation: integrate the equations of motion from an initial state, stop at the end
 // time, the ground or a failure, and record the time history at the output interval.
+#include <array>
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "prps/sim/integrator.hpp"
@@ -17,8 +20,29 @@ namespace prps::sim {
 enum class Formulation { kKane, kNewtonEuler };
 const char* to_string(Formulation formulation);
 
+/// The quantities a staging trigger reads (sim/sequence.hpp), from the state at a time: the
+/// payload CG's altitude and air-relative speed and the free-stream dynamic pressure there (the
+/// quantities of the stage table), and each leg's riser length in the layout's order.
+struct TriggerProbe {
+  double t_s = 0.0;
+  double altitude_m = 0.0;
+  double speed_m_per_s = 0.0;        // |v_O1 - wind|
+  double dynamic_pressure_Pa = 0.0;  // rho |v_O1 - wind|^2 / 2 at the payload CG
+  std::array<double, system::kMaxCanopies> riser_length_m{};
+};
+
+/// A terminal condition of a run beyond the ground and the end time: the run stops at the located
+/// time where g rises through zero (a staging trigger, sim/sequence.hpp) and says which one.
+struct StopCondition {
+  std::string name;
+  std::function<double(const TriggerProbe&)> g;
+};
+
 /// Run control and outputs.
 struct RunSettings {
+  /// Start of the run (a staged sequence restarts each part at its event); the output grid stays
+  /// anchored at t = 0 (k output_interval_s), so the parts of a sequence share one grid.
+  double start_time_s = 0.0;
   double end_time_s = 0.0;
   double output_interval_s = 0.01;
   bool stop_at_ground = true;  // terminal event when the payload CG altitude x0 reaches 0
@@ -39,6 +63,12 @@ struct RunSettings {
   /// stops with kStalled (its step size has collapsed: minutes of wall time for no descent).
   double min_mean_step_s = 1e-7;
   static constexpr long kStallStepWindow = 100'000;
+  /// Terminal conditions (a staged sequence's triggers); RunResult::stop_condition names the one
+  /// that ended the run.
+  std::vector<StopCondition> stop_conditions{};
+  /// The stall rule's state carried over from the earlier parts of a staged sequence: the lowest
+  /// payload altitude so far and when it was reached (unset: the start of this run).
+  std::optional<std::pair<double, double>> stall_lowest_m_at_s = std::nullopt;
 };
 
 /// Watches a run as it flies, on the simulating thread: the CLI streams the history to disk,
@@ -67,6 +97,7 @@ enum class RunStatus {
   kWallTimeBudget,
   kStalled,      // the stall rule of RunSettings
   kInterrupted,  // the RunWatcher asked to stop (a signal, Ctrl-C)
+  kTriggered,    // a StopCondition of RunSettings fired (a part of a staged sequence ends)
 };
 const char* to_string(RunStatus status);
 
@@ -75,6 +106,23 @@ struct RunEvent {
   int leg = -1;      // the canopy it belongs to, -1 for the system
   std::string name;  // as in the outputs: the kind's name with the canopy's suffix
   double t_s = 0.0;
+};
+
+/// One stage of a staged sequence (sim/sequence.hpp): from the event that started it to the next
+/// one, with the trigger quantities at its start and each attached canopy's peak riser tension.
+struct StageRecord {
+  std::string event;    // the event that started it ("start" for the first)
+  std::string trigger;  // what fired it, in the scenario's terms ("altitude_below_m = 1821")
+  double t_s = 0.0;
+  double altitude_m = 0.0;
+  double speed_m_per_s = 0.0;
+  double dynamic_pressure_Pa = 0.0;
+  struct Canopy {
+    std::string name;
+    double peak_riser_tension_N = 0.0;
+    double t_peak_riser_tension_s = 0.0;
+  };
+  std::vector<Canopy> canopies;  // attached during the stage, in the layout's order
 };
 
 /// A state of any layout, sized by the model (its names: system::state_names).
@@ -93,7 +141,21 @@ struct RunResult {
   std::vector<RunEvent> events;
   RunMetrics metrics;
   TimeHistory history;
+  /// kTriggered: the index of the RunSettings::stop_conditions entry that fired, else -1.
+  int stop_condition = -1;
+  /// The stall rule's lowest payload altitude and its time at the end (carried into the next part
+  /// of a staged sequence).
+  std::pair<double, double> stall_lowest_m_at_s{0.0, 0.0};
+  /// A staged sequence's stages (empty for a run without one).
+  std::vector<StageRecord> stages;
+  /// A staged sequence: the names of q_final and u_final (the last part's layout; a plain run's
+  /// are the history's first columns), and every canopy's name by its events' `leg` index.
+  std::vector<std::string> q_final_names, u_final_names, canopy_names;
 };
+
+/// The trigger quantities of a state of `model` (q, u in its layout) at time t.
+TriggerProbe trigger_probe(const system::PrpsModel& model, double t, const StateVector& q,
+                           const StateVector& u);
 
 /// The columns a run of `model` records (SI units; io converts angles to degrees).
 std::vector<Column> history_columns(const system::PrpsModel& model);

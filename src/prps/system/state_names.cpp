@@ -4,7 +4,9 @@ namespace prps::system {
 
 std::string canopy_suffix(const PrpsModel& model, int leg) {
   const LayoutId id = model.layout();
-  if (id.canopies == 1 && id.form == AttachmentForm::kPayload) return "";
+  if (id.canopies == 1 && id.form == AttachmentForm::kPayload && !model.params().name_canopies) {
+    return "";
+  }
   return "_" + model.leg(leg).name;
 }
 

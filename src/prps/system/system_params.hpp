@@ -112,6 +112,9 @@ struct PrpsParams {
   EnvironmentParams environment;
   AeroOptions aero;
   ContactOptions contact;
+  /// Name every canopy's columns, events and metrics with its suffix even when the system has one
+  /// canopy (a staged sequence: its drogue phase and its mains phase share one table).
+  bool name_canopies = false;
 };
 
 }  // namespace prps::system

@@ -1,0 +1,327 @@
+#include "prps/io/sequence_reader.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+
+#include <fmt/format.h>
+
+namespace prps::io {
+
+namespace {
+
+// Largest numbers of events, actions per event and trigger groups: far above any recovery
+// system (Orion's has about a dozen events), low enough that a runaway file is refused.
+constexpr std::size_t kMaxEvents = 64;
+constexpr std::size_t kMaxActions = 16;
+constexpr std::size_t kMaxGroups = 16;
+
+// An event or part name: like a canopy's, it names outputs.
+std::string read_identifier(TableReader& t, std::string_view key) {
+  const std::string name = t.string_or(key, "");
+  const bool ok =
+      !name.empty() && name.size() <= 48 && std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+      });
+  if (!ok) {
+    t.fail(key,
+           fmt::format("expected a name of 1 to 48 characters a-z, 0-9 or _, got \"{}\"", name));
+  }
+  return name;
+}
+
+// One group of conditions, all of which must hold.
+std::vector<sim::Condition> read_group(TableReader& t) {
+  using sim::ConditionKind;
+  std::vector<sim::Condition> group;
+  struct NumberKey {
+    const char* key;
+    const char* unit;
+    ConditionKind kind;
+  };
+  static const NumberKey numbers[] = {
+      {"time_s", "s", ConditionKind::kTime},
+      {"altitude_below_m", "m", ConditionKind::kAltitudeBelow},
+      {"altitude_above_m", "m", ConditionKind::kAltitudeAbove},
+      {"dynamic_pressure_above_Pa", "Pa", ConditionKind::kDynamicPressureAbove},
+      {"dynamic_pressure_below_Pa", "Pa", ConditionKind::kDynamicPressureBelow},
+      {"speed_below_m_per_s", "m/s", ConditionKind::kSpeedBelow},
+      {"speed_above_m_per_s", "m/s", ConditionKind::kSpeedAbove},
+  };
+  for (const NumberKey& n : numbers) {
+    if (!t.has(n.key)) continue;
+    const Range range =
+        n.kind == ConditionKind::kAltitudeBelow || n.kind == ConditionKind::kAltitudeAbove
+            ? Range::closed(-1e4, 1e6)
+            : Range::non_negative();
+    group.push_back({n.kind, t.number(n.key, n.unit, range), ""});
+  }
+  if (t.has("after")) {
+    group.push_back({ConditionKind::kAfter, t.number_or("after_s", 0.0, "s", Range::non_negative()),
+                     read_identifier(t, "after")});
+  } else if (t.has("after_s")) {
+    t.fail("after_s", "only with after = \"<event>\" (the time is counted from that event)");
+  }
+  if (t.has("line_stretch")) {
+    group.push_back({ConditionKind::kLineStretch, 0.0, read_identifier(t, "line_stretch")});
+  }
+  if (group.empty()) {
+    t.fail("",
+           "a trigger needs at least one condition: time_s, after (with after_s), "
+           "altitude_below_m, altitude_above_m, dynamic_pressure_above_Pa, "
+           "dynamic_pressure_below_Pa, speed_below_m_per_s, speed_above_m_per_s or line_stretch");
+  }
+  return group;
+}
+
+sim::Action read_action(TableReader& t) {
+  using sim::ActionKind;
+  static const std::pair<const char*, ActionKind> kinds[] = {
+      {"deploy", ActionKind::kDeploy},   {"release", ActionKind::kRelease},
+      {"extract", ActionKind::kExtract}, {"reef_cut", ActionKind::kReefCut},
+      {"skip", ActionKind::kSkip},       {"jettison", ActionKind::kJettison},
+      {"stop", ActionKind::kStop}};
+  std::vector<std::pair<const char*, ActionKind>> given;
+  for (const auto& k : kinds) {
+    if (t.has(k.first)) given.push_back(k);
+  }
+  if (given.size() != 1) {
+    t.fail(given.empty() ? "" : given[1].first,
+           "expected exactly one of deploy, release, extract (with by), reef_cut (with stage), "
+           "skip (with stage), jettison (with mass_kg, inertia_kg_m2, cg_m) or stop = true");
+  }
+  sim::Action a;
+  a.kind = given[0].second;
+  switch (a.kind) {
+    case ActionKind::kStop:
+      if (!t.boolean_or("stop", true)) t.fail("stop", "expected stop = true (or no stop action)");
+      break;
+    case ActionKind::kJettison:
+      a.part = read_identifier(t, "jettison");
+      a.jettison.mass_kg = t.number("mass_kg", "kg", Range::positive());
+      a.jettison.inertia_B1_kg_m2 =
+          t.has("inertia_kg_m2") ? t.inertia("inertia_kg_m2") : Mat3::Zero();
+      a.jettison.r_cg_O1_B1_m = t.vec3("cg_m", "m");
+      break;
+    default:
+      a.canopy = read_identifier(t, given[0].first);
+      break;
+  }
+  if (a.kind == ActionKind::kExtract) a.by = read_identifier(t, "by");
+  if (a.kind == ActionKind::kReefCut || a.kind == ActionKind::kSkip) {
+    a.stage = static_cast<int>(t.integer_or("stage", 0, 0, 15));
+  }
+  t.finish();
+  return a;
+}
+
+}  // namespace
+
+SequenceReading read_events(TableReader& root) {
+  SequenceReading r;
+  r.event_tables = root.tables("event", 1, kMaxEvents);
+  std::set<std::string> names;
+  for (TableReader& t : r.event_tables) {
+    sim::SequenceEvent ev;
+    ev.name = read_identifier(t, "name");
+    if (!names.insert(ev.name).second) {
+      t.fail("name", fmt::format("event name \"{}\" is used by an earlier [[event]]", ev.name));
+    }
+    std::vector<TableReader> groups;
+    if (t.has("when") == t.has("when_any")) {
+      t.fail(t.has("when") ? "when_any" : "when",
+             "expected one trigger: when = { ... } (every condition holds) or when_any = "
+             "[{ ... }, { ... }] (any one table's conditions hold)");
+    }
+    if (t.has("when")) {
+      groups.push_back(t.table("when"));
+    } else {
+      groups = t.tables("when_any", 1, kMaxGroups);
+    }
+    for (TableReader& g : groups) {
+      ev.trigger.any.push_back(read_group(g));
+      g.finish();
+    }
+    ev.delay_s = t.number_or("delay_s", 0.0, "s", Range::closed(0.0, 1e6));
+    std::vector<TableReader> actions = t.tables("actions", 1, kMaxActions);
+    for (TableReader& a : actions) ev.actions.push_back(read_action(a));
+    t.finish();
+    r.events.push_back(std::move(ev));
+    r.action_tables.push_back(std::move(actions));
+    r.condition_tables.push_back(std::move(groups));
+  }
+  return r;
+}
+
+std::set<std::string> deployed_canopies(const SequenceReading& reading) {
+  std::set<std::string> out;
+  for (const sim::SequenceEvent& ev : reading.events) {
+    for (const sim::Action& a : ev.actions) {
+      if (a.kind == sim::ActionKind::kDeploy || a.kind == sim::ActionKind::kExtract) {
+        out.insert(a.canopy);
+      }
+    }
+  }
+  return out;
+}
+
+void check_sequence(SequenceReading& r, const std::vector<sim::SequenceLeg>& legs,
+                    double payload_mass_kg, const sim::RunSettings& run,
+                    std::vector<std::string>& warnings) {
+  using sim::ActionKind;
+  using sim::ConditionKind;
+  std::map<std::string, std::size_t> leg_of, event_of;
+  for (std::size_t i = 0; i < legs.size(); ++i) leg_of[legs[i].params.name] = i;
+  for (std::size_t e = 0; e < r.events.size(); ++e) event_of[r.events[e].name] = e;
+  const auto canopy_list = [&] {
+    std::string s;
+    for (const sim::SequenceLeg& l : legs) s += (s.empty() ? "" : ", ") + l.params.name;
+    return s;
+  };
+  // Who deploys and releases each canopy (one event each at most).
+  std::map<std::string, std::string> deployer, releaser;
+  double jettisoned_kg = 0.0;
+  for (std::size_t e = 0; e < r.events.size(); ++e) {
+    const sim::SequenceEvent& ev = r.events[e];
+    for (std::size_t k = 0; k < ev.actions.size(); ++k) {
+      const sim::Action& a = ev.actions[k];
+      TableReader& t = r.action_tables[e][k];
+      const char* key = a.kind == ActionKind::kDeploy    ? "deploy"
+                        : a.kind == ActionKind::kRelease ? "release"
+                        : a.kind == ActionKind::kExtract ? "extract"
+                        : a.kind == ActionKind::kReefCut ? "reef_cut"
+                                                         : "skip";
+      if (a.kind == ActionKind::kStop) continue;
+      if (a.kind == ActionKind::kJettison) {
+        jettisoned_kg += a.jettison.mass_kg;
+        if (!(jettisoned_kg < payload_mass_kg)) {
+          t.fail("mass_kg", fmt::format("the jettisons up to this one drop {} kg of a {} kg "
+                                        "payload: expected less than the payload's mass",
+                                        jettisoned_kg, payload_mass_kg));
+        }
+        continue;
+      }
+      const auto known = [&](const std::string& name, std::string_view k2) {
+        if (!leg_of.count(name)) {
+          t.fail(k2, fmt::format("no [[canopy]] is named \"{}\" (the canopies: {})", name,
+                                 canopy_list()));
+        }
+      };
+      known(a.canopy, key);
+      if (a.kind == ActionKind::kExtract) known(a.by, "by");
+      // One canopy may pull out several (the SRB's drogue, its three mains) in one event.
+      const auto once = [&](std::map<std::string, std::string>& who, const std::string& name,
+                            std::string_view k2, const char* verb, bool same_event_ok = false) {
+        const auto [it, fresh] = who.emplace(name, ev.name);
+        if (!fresh && !(same_event_ok && it->second == ev.name)) {
+          t.fail(k2, fmt::format("canopy \"{}\" is already {} by event \"{}\"; a canopy is {} "
+                                 "once",
+                                 name, verb, it->second, verb));
+        }
+      };
+      if (a.kind == ActionKind::kDeploy || a.kind == ActionKind::kExtract) {
+        once(deployer, a.canopy, key, "deployed");
+      }
+      if (a.kind == ActionKind::kRelease) once(releaser, a.canopy, key, "released");
+      if (a.kind == ActionKind::kExtract) once(releaser, a.by, "by", "released", true);
+      if ((a.kind == ActionKind::kReefCut || a.kind == ActionKind::kSkip) &&
+          !legs[leg_of[a.canopy]].params.parachute.inflation) {
+        t.fail(key, fmt::format("canopy \"{}\" has no [canopy.inflation] schedule to {}", a.canopy,
+                                a.kind == ActionKind::kReefCut ? "cut" : "skip a stage of"));
+      }
+    }
+    // Acting on a canopy after this event has released it.
+    std::set<std::string> released_here;
+    for (std::size_t k = 0; k < ev.actions.size(); ++k) {
+      const sim::Action& a = ev.actions[k];
+      const bool acts = a.kind == ActionKind::kRelease || a.kind == ActionKind::kReefCut ||
+                        a.kind == ActionKind::kSkip;
+      if (acts && released_here.count(a.canopy)) {
+        r.action_tables[e][k].fail(
+            a.kind == ActionKind::kRelease   ? "release"
+            : a.kind == ActionKind::kReefCut ? "reef_cut"
+                                             : "skip",
+            fmt::format("canopy \"{}\" is released by an earlier action of this event", a.canopy));
+      }
+      if (a.kind == ActionKind::kRelease) released_here.insert(a.canopy);
+      if (a.kind == ActionKind::kExtract) released_here.insert(a.by);
+    }
+  }
+  // A release of a canopy that is never attached.
+  for (const auto& [name, event] : releaser) {
+    const sim::SequenceLeg& leg = legs[leg_of[name]];
+    if (!leg.attached_at_start && !deployer.count(name)) {
+      r.event_tables[event_of[event]].fail(
+          "actions",
+          fmt::format("event \"{}\" releases canopy \"{}\", which nothing attaches", event, name));
+    }
+  }
+  // Conditions: references, and triggers that can never fire (warnings).
+  std::vector<std::vector<std::size_t>> waits_for(r.events.size());
+  for (std::size_t e = 0; e < r.events.size(); ++e) {
+    for (std::size_t g = 0; g < r.events[e].trigger.any.size(); ++g) {
+      TableReader& t = r.condition_tables[e][g];
+      for (const sim::Condition& c : r.events[e].trigger.any[g]) {
+        if (c.kind == ConditionKind::kAfter) {
+          if (!event_of.count(c.ref)) {
+            t.fail("after", fmt::format("no [[event]] is named \"{}\"", c.ref));
+          }
+          if (c.ref == r.events[e].name) t.fail("after", "an event cannot wait for itself");
+          // With one trigger group the event cannot fire before that one; with several, another
+          // group may fire it, so only single-group triggers make the cycles below.
+          if (r.events[e].trigger.any.size() == 1) waits_for[e].push_back(event_of[c.ref]);
+        }
+        if (c.kind == ConditionKind::kLineStretch) {
+          if (!leg_of.count(c.ref)) {
+            t.fail("line_stretch", fmt::format("no [[canopy]] is named \"{}\" (the canopies: {})",
+                                               c.ref, canopy_list()));
+          }
+          if (!legs[leg_of[c.ref]].attached_at_start && !deployer.count(c.ref)) {
+            warnings.push_back(t.located(
+                "line_stretch",
+                fmt::format("canopy \"{}\" is never attached, so this trigger never fires",
+                            c.ref)));
+          }
+        }
+        if (c.kind == ConditionKind::kTime && c.value > run.end_time_s) {
+          warnings.push_back(t.located(
+              "time_s", fmt::format("the run ends at run.end_time_s = {} s, so this trigger never "
+                                    "fires",
+                                    run.end_time_s)));
+        }
+        if (c.kind == ConditionKind::kAltitudeBelow && run.stop_at_ground && c.value <= 0.0) {
+          warnings.push_back(
+              t.located("altitude_below_m",
+                        "the run stops at the ground (x0 = 0) first, so this trigger never fires"));
+        }
+      }
+    }
+  }
+  // Cycles of `after`: events that each wait for the next can never fire.
+  std::vector<int> mark(r.events.size(), 0);  // 0 new, 1 on the path, 2 done
+  std::vector<std::size_t> path;
+  std::function<void(std::size_t)> visit = [&](std::size_t e) {
+    mark[e] = 1;
+    path.push_back(e);
+    for (std::size_t f : waits_for[e]) {
+      if (mark[f] == 1) {
+        std::string cycle;
+        const auto start = std::find(path.begin(), path.end(), f);
+        for (auto it = start; it != path.end(); ++it) cycle += r.events[*it].name + " -> ";
+        cycle += r.events[f].name;
+        r.event_tables[e].fail(
+            "when", fmt::format("the events wait for each other in a cycle ({}): none of them "
+                                "can fire first",
+                                cycle));
+      }
+      if (mark[f] == 0) visit(f);
+    }
+    path.pop_back();
+    mark[e] = 2;
+  };
+  for (std::size_t e = 0; e < r.events.size(); ++e) {
+    if (mark[e] == 0) visit(e);
+  }
+}
+
+}  // namespace prps::io

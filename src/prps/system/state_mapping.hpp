@@ -1,0 +1,63 @@
+#pragma once
+// A system's state independent of its layout, so a staged sequence (sim/sequence.hpp) can carry
+// it across a change of topology: legs that join or leave, a payload that drops mass. Each leg's
+// coordinates and speeds are relative to its parent (the payload or the confluence riser), so a
+// retained leg keeps its values unchanged and its bodies keep their positions and velocities.
+// The one exception is the canopy joint's Euler sequence, which depends on the canopy count
+// (Y-X-Z for one canopy, Y-Z-X in a cluster, cluster_layout.hpp): a leg that crosses between the
+// two has its angles and rates converted to the same relative attitude and angular velocity.
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "prps/math/types.hpp"
+#include "prps/system/prps_model.hpp"
+
+namespace prps::system {
+
+/// One leg's coordinates and speeds (its riser's universal joint, extension and canopy joint).
+struct LegState {
+  std::array<double, 2> riser_angles_rad{}, riser_rates_rad_per_s{};  // Y then Z (Eq. 5)
+  /// In the order of the canopy joint's sequence: Y-X-Z (theta, phi, psi) or Y-Z-X.
+  std::array<double, 3> canopy_angles_rad{}, canopy_rates_rad_per_s{};
+  /// The sequence the canopy angles are in (true: Y-Z-X); unset: the angles (and rates) are by
+  /// axis, about Y, X and Z, as a scenario gives them, taken in whatever sequence the layout uses.
+  std::optional<bool> canopy_twist_last;
+  double length_m = 0.0, length_rate_m_per_s = 0.0;
+};
+
+/// The payload's coordinates and speeds and those of the optional confluence riser.
+struct SystemState {
+  Vec3 payload_angles_rad = Vec3::Zero();                // Y-Z-X (Eq. 4)
+  Vec3 w_NB1_B1_rad_per_s = Vec3::Zero();                // body rates
+  Vec3 r_NO1_N_m = Vec3::Zero();                         // CG position
+  Vec3 v_NO1_N_m_per_s = Vec3::Zero();                   // CG velocity
+  std::array<double, 3> confluence_q{}, confluence_u{};  // riser Y, Z and L (confluence form)
+  std::vector<LegState> legs;                            // in the model's leg order
+};
+
+/// The state (q, u) of a system of `layout` taken apart.
+SystemState split_state(const LayoutId& layout, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
+
+/// The state of a system of `layout` from the parts: `state.legs` in the system's leg order, each
+/// canopy's angles converted to the layout's joint sequence where they are in the other one (a
+/// leg without a sequence has its canopy angles by axis, Y, X, Z: they go where the layout puts
+/// those axes).
+void join_state(const LayoutId& layout, const SystemState& state, Eigen::VectorXd& q,
+                Eigen::VectorXd& u);
+
+/// A part of the payload that leaves it (CLUSTERS.md 4: the SRB's frustum, its nozzle extension).
+struct JettisonParams {
+  double mass_kg = 0.0;
+  Mat3 inertia_B1_kg_m2 = Mat3::Zero();  // about the part's own CG, in B1
+  Vec3 r_cg_O1_B1_m = Vec3::Zero();      // the part's CG from the payload CG, in B1
+};
+
+/// The payload after a jettison: mass, inertia about the new CG (parallel axes), the new CG as
+/// the origin of B1 (attachments, extent and the state's CG position and velocity follow, so
+/// every point of the retained payload and every leg keeps its position and velocity). Throws
+/// std::invalid_argument when the part is not lighter than the payload or leaves an inertia that
+/// is not positive definite. Returns the part's CG velocity in N (its momentum goes with it).
+Vec3 jettison(const JettisonParams& part, PrpsParams& params, SystemState& state);
+
+}  // namespace prps::system
