@@ -143,7 +143,9 @@ SequenceReading read_events(TableReader& root) {
       g.finish();
     }
     ev.delay_s = t.number_or("delay_s", 0.0, "s", Range::closed(0.0, 1e6));
-    std::vector<TableReader> actions = t.tables("actions", 1, kMaxActions);
+    // No actions: the event only marks a stage (a named boundary in the stage table).
+    std::vector<TableReader> actions;
+    if (t.has("actions")) actions = t.tables("actions", 1, kMaxActions);
     for (TableReader& a : actions) ev.actions.push_back(read_action(a));
     t.finish();
     r.events.push_back(std::move(ev));

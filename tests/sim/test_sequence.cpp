@@ -1,0 +1,411 @@
+// Staged sequences (issue 13; CLUSTERS.md section 4): trigger logic and event location, the state
+// mapped across releases and jettisons (continuity of the retained bodies and of momentum), the
+// one-part sequence against a plain run, the SRB's full sequence and the located input errors.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cluster_support.hpp"
+#include "file_support.hpp"
+#include "prps/io/scenario.hpp"
+#include "prps/io/toml_reader.hpp"
+#include "prps/sim/sequence.hpp"
+#include "prps/system/prps_model.hpp"
+#include "prps/system/state_names.hpp"
+
+namespace prps::sim {
+namespace {
+
+using test::cluster_toml;
+using test::ClusterOptions;
+using ::testing::HasSubstr;
+
+std::string scenario_text(const std::string& file) {
+  return test::read_file(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + file);
+}
+
+// The end-to-end case in the [[canopy]] form (one canopy named "main"): the same system.
+std::string end_to_end_as_canopy() {
+  std::string s = scenario_text("end_to_end.toml");
+  const auto replace = [&s](const std::string& from, const std::string& to) {
+    const auto at = s.find(from);
+    if (at == std::string::npos) throw std::runtime_error("fixture: no " + from);
+    s.replace(at, from.size(), to);
+  };
+  replace("riser_attachment_m = [25.0, 1.0, 0.0]      # Table 5", "");
+  replace("[riser] ",
+          "[[canopy]]\nname = \"main\"\nattachment_m = [25.0, 1.0, 0.0]\n[canopy.riser] ");
+  replace("[parachute.canopy]", "[canopy.geometry]");
+  replace("[parachute.inflation]", "[canopy.inflation]");
+  replace("[parachute.aero]", "[canopy.aero]");
+  replace("[deployment] ", "[canopy.deployment] ");
+  return s;
+}
+
+double column(const TimeHistory& h, std::size_t row, const std::string& name) {
+  return h.at(row, h.index(name));
+}
+
+// The rows of the history at time t: a change of system repeats the time (the old system's last
+// row, and a grid point there too when the event falls on one, then the new system's first).
+std::vector<std::size_t> rows_at(const TimeHistory& h, double t) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < h.rows(); ++k) {
+    if (h.at(k, 0) == t) out.push_back(k);
+  }
+  return out;
+}
+
+// The state (q, u) of `model` in row k of a merged history, by the model's state names.
+void state_in_row(const system::PrpsModel& model, const TimeHistory& h, std::size_t k,
+                  StateVector& q, StateVector& u) {
+  const system::StateNames n = system::state_names(model);
+  q.resize(static_cast<Eigen::Index>(n.q.size()));
+  u.resize(static_cast<Eigen::Index>(n.u.size()));
+  for (std::size_t i = 0; i < n.q.size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = column(h, k, n.q[i]);
+  for (std::size_t i = 0; i < n.u.size(); ++i)
+    u[static_cast<Eigen::Index>(i)] = column(h, k, n.u[i]);
+}
+
+struct BodyMotion {
+  std::string name;
+  double mass_kg;
+  Vec3 r_N, v_N;
+};
+
+std::vector<BodyMotion> bodies(const system::PrpsModel& model, const StateVector& q,
+                               const StateVector& u) {
+  return system::dispatch_layout(model.layout(), [&](auto layout) {
+    using L = decltype(layout);
+    system::WorkspaceOf<L> ws;
+    const Vec<L::kNq> qq = q;
+    const Vec<L::kNu> uu = u;
+    system::evaluate<L>(model, 0.0, qq, uu, ws);
+    const std::vector<std::string> names = system::body_names(model);
+    std::vector<BodyMotion> out;
+    for (int b = 0; b < L::kNb; ++b) {
+      out.push_back({names[static_cast<std::size_t>(b)], ws.inertia[b].mass_kg, ws.kin[b].cg.r_N,
+                     ws.kin[b].cg.v_N});
+    }
+    return out;
+  });
+}
+
+const BodyMotion& named(const std::vector<BodyMotion>& b, const std::string& name) {
+  for (const BodyMotion& m : b) {
+    if (m.name == name) return m;
+  }
+  throw std::runtime_error("no body " + name);
+}
+
+Vec3 momentum(const std::vector<BodyMotion>& b) {
+  Vec3 p = Vec3::Zero();
+  for (const BodyMotion& m : b) p += m.mass_kg * m.v_N;
+  return p;
+}
+
+// The parameters of the sequence's system with the named canopies attached.
+system::PrpsParams attached(const io::Scenario& sc, const std::vector<std::string>& names) {
+  system::PrpsParams p = sc.params;
+  p.legs.clear();
+  for (const std::string& n : names) {
+    for (const SequenceLeg& l : sc.sequence->legs) {
+      if (l.params.name == n) p.legs.push_back(l.params);
+    }
+  }
+  if (p.legs.size() < 2) p.contact.enabled = false;
+  return p;
+}
+
+TEST(Sequence, OnePartEqualsThePlainRunBitForBit) {
+  // A sequence whose only event never fires flies one part: the plain run, to the bit.
+  const io::Scenario plain =
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/end_to_end.toml");
+  const io::Scenario seq = io::scenario_from_toml(
+      end_to_end_as_canopy() + "\n[[event]]\nname = \"late\"\nwhen = { altitude_below_m = -5.0 }\n",
+      "<e2e sequence>");
+  ASSERT_TRUE(seq.sequence);
+  const RunResult a = io::simulate_scenario(plain);
+  const RunResult b = io::simulate_scenario(seq);
+  ASSERT_EQ(a.status, RunStatus::kGround) << a.message;
+  EXPECT_EQ(b.status, a.status);
+  EXPECT_EQ(b.t_final_s, a.t_final_s);
+  EXPECT_EQ(b.steps, a.steps);
+  ASSERT_EQ(b.history.rows(), a.history.rows());
+  ASSERT_EQ(b.history.columns().size(), a.history.columns().size());
+  EXPECT_EQ(b.history.data(), a.history.data());
+  EXPECT_EQ(b.metrics.peak_riser_tension_N, a.metrics.peak_riser_tension_N);
+  EXPECT_EQ(b.stages.size(), 1u);
+  // The never-firing trigger is a located warning.
+  ASSERT_FALSE(seq.warnings.empty());
+  EXPECT_THAT(seq.warnings.back(), HasSubstr("event[0].when.altitude_below_m"));
+  EXPECT_THAT(seq.warnings.back(), HasSubstr("never fires"));
+}
+
+TEST(Sequence, AltitudeAndDynamicPressureTriggersAreLocated) {
+  for (const auto& [trigger, quantity] : std::vector<std::pair<std::string, std::string>>{
+           {"altitude_below_m = 1500.0", "altitude"},
+           {"dynamic_pressure_below_Pa = 2500.0", "q"}}) {
+    const io::Scenario sc = io::scenario_from_toml(
+        end_to_end_as_canopy() +
+            fmt::format("\n[[event]]\nname = \"mark\"\nwhen = {{ {} }}\nactions = [{{ stop = true "
+                        "}}]\n",
+                        trigger),
+        "<located>");
+    const RunResult r = io::simulate_scenario(sc);
+    ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+    EXPECT_THAT(r.message, HasSubstr("stopped by event 'mark'"));
+    const system::PrpsModel model(sc.params);
+    const TriggerProbe p = trigger_probe(model, r.t_final_s, r.q_final, r.u_final);
+    // Within 1e-9 s of the crossing: the quantity's rate times 1e-9 s bounds the miss.
+    const std::size_t last = r.history.rows() - 1;
+    const double dt = r.history.at(last, 0) - r.history.at(last - 2, 0);
+    ASSERT_GT(dt, 0.0);
+    const TimeHistory& h = r.history;
+    if (quantity == "altitude") {
+      const double rate = std::abs(column(h, last, "vx0"));
+      EXPECT_LE(std::abs(p.altitude_m - 1500.0), rate * 1e-9 + 1e-12) << p.altitude_m;
+    } else {
+      // dq/dt from q = rho V^2 / 2: |dq/dt| <= q (2 |dV/dt| / V + |drho/dt| / rho), bounded
+      // generously by 10 q per second at these speeds.
+      EXPECT_LE(std::abs(p.dynamic_pressure_Pa - 2500.0), 10.0 * 2500.0 * 1e-9)
+          << p.dynamic_pressure_Pa;
+    }
+  }
+}
+
+TEST(Sequence, SameInstantOrderAndOrAndDelays) {
+  ClusterOptions o;
+  o.canopies = 2;
+  o.end_time_s = 3.0;
+  o.extra = R"(
+[[event]]
+name = "b_waits"
+when = { after = "a" }
+[[event]]
+name = "a"
+when = { time_s = 1.0 }
+[[event]]
+name = "d_and"
+when = { after = "a", altitude_above_m = -1000.0 }
+[[event]]
+name = "c_or"
+when_any = [{ time_s = 100.0 }, { after = "a", after_s = 0.5 }]
+[[event]]
+name = "e_delayed"
+when = { after = "c_or" }
+delay_s = 0.25
+[[event]]
+name = "f_never"
+when = { time_s = 2.0, altitude_above_m = 1e5 }
+)";
+  const io::Scenario sc = io::scenario_from_toml(cluster_toml(o), "<order>");
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  std::vector<std::pair<std::string, double>> fired;
+  for (const RunEvent& e : r.events) {
+    if (e.kind == EventKind::kTrigger) fired.emplace_back(e.name, e.t_s);
+  }
+  // At t = 1: a fires, then in the file's order the events it makes hold (d_and in the same pass,
+  // b_waits, declared before a, in the next one).
+  ASSERT_EQ(fired.size(), 5u);
+  EXPECT_EQ(fired[0].first, "a");
+  EXPECT_EQ(fired[1].first, "d_and");
+  EXPECT_EQ(fired[2].first, "b_waits");
+  EXPECT_EQ(fired[3].first, "c_or");
+  EXPECT_EQ(fired[4].first, "e_delayed");
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(fired[static_cast<std::size_t>(k)].second, 1.0);
+  EXPECT_NEAR(fired[3].second, 1.5, 1e-12);
+  EXPECT_NEAR(fired[4].second, 1.75, 1e-12);
+  ASSERT_EQ(r.stages.size(), 4u);
+  EXPECT_EQ(r.stages[1].event, "a, d_and, b_waits");
+  EXPECT_EQ(r.stages[3].event, "e_delayed");
+  EXPECT_EQ(r.stages[2].trigger, "time_s = 100 or 0.5 s after a");
+}
+
+// Release of one leg: the retained bodies go on exactly where and as fast as they were, and the
+// system's momentum before equals the retained bodies' plus the released leg's.
+void expect_release_continuity(int canopies) {
+  ClusterOptions o;
+  o.canopies = canopies;
+  o.end_time_s = 2.0;
+  o.extra =
+      "\n[[event]]\nname = \"cut\"\nwhen = { time_s = 1.0 }\nactions = [{ release = "
+      "\"main2\" }]\n";
+  const io::Scenario sc = io::scenario_from_toml(cluster_toml(o), "<release>");
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  const std::vector<std::size_t> at = rows_at(r.history, 1.0);
+  ASSERT_GE(at.size(), 2u);
+  std::vector<std::string> before_names, after_names;
+  for (int i = 1; i <= canopies; ++i) {
+    before_names.push_back(fmt::format("main{}", i));
+    if (i != 2) after_names.push_back(fmt::format("main{}", i));
+  }
+  const system::PrpsModel before(attached(sc, before_names)), after(attached(sc, after_names));
+  StateVector q0, u0, q1, u1;
+  state_in_row(before, r.history, at.front(), q0, u0);
+  state_in_row(after, r.history, at.back(), q1, u1);
+  const std::vector<BodyMotion> b0 = bodies(before, q0, u0), b1 = bodies(after, q1, u1);
+  // One canopy left: its joint angles were converted from Y-Z-X to Y-X-Z (round-off only).
+  const double tol = canopies == 2 ? 1e-9 : 1e-12;
+  for (const BodyMotion& m : b1) {
+    const BodyMotion& was = named(b0, m.name);
+    EXPECT_LE((m.r_N - was.r_N).norm(), tol * (1.0 + was.r_N.norm())) << m.name;
+    EXPECT_LE((m.v_N - was.v_N).norm(), tol * (1.0 + was.v_N.norm())) << m.name;
+  }
+  const Vec3 released = named(b0, "riser_main2").mass_kg * named(b0, "riser_main2").v_N +
+                        named(b0, "main2").mass_kg * named(b0, "main2").v_N;
+  const Vec3 p0 = momentum(b0), p1 = momentum(b1) + released;
+  EXPECT_LE((p1 - p0).norm(), 1e-10 * p0.norm());
+  // The released canopy's columns end: NaN after the release, numbers before.
+  EXPECT_FALSE(std::isnan(column(r.history, at.front(), "riser_tension_main2")));
+  EXPECT_TRUE(std::isnan(column(r.history, at.back(), "riser_tension_main2")));
+  EXPECT_TRUE(std::isnan(column(r.history, r.history.rows() - 1, "L_riser_main2")));
+}
+
+TEST(Sequence, ReleaseKeepsRetainedBodiesAndMomentum) {
+  expect_release_continuity(3);
+}
+
+TEST(Sequence, ReleaseToOneCanopyConvertsItsJointAngles) {
+  expect_release_continuity(2);
+}
+
+TEST(Sequence, JettisonKeepsEveryPointAndMomentum) {
+  ClusterOptions o;
+  o.canopies = 2;
+  o.end_time_s = 2.0;
+  o.extra = R"(
+[[event]]
+name = "drop"
+when = { time_s = 1.0 }
+actions = [{ jettison = "part", mass_kg = 5000.0, inertia_kg_m2 = [1e4, 2e4, 3e4], cg_m = [-15.0, 0.5, -0.3] }]
+)";
+  const io::Scenario sc = io::scenario_from_toml(cluster_toml(o), "<jettison>");
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  const std::vector<std::size_t> at = rows_at(r.history, 1.0);
+  ASSERT_GE(at.size(), 2u);
+  const system::PrpsModel before(attached(sc, {"main1", "main2"}));
+  system::PrpsParams p_after = attached(sc, {"main1", "main2"});
+  // The same parameters the run's jettison made (the state part is not used here).
+  system::SystemState unused = system::split_state(before.layout(), sc.q0, sc.u0);
+  const Mat3 inertia = Vec3(1e4, 2e4, 3e4).asDiagonal();
+  const system::JettisonParams part{5000.0, inertia, Vec3(-15.0, 0.5, -0.3)};
+  system::jettison(part, p_after, unused);
+  const system::PrpsModel after(p_after);
+  StateVector q0, u0, q1, u1;
+  state_in_row(before, r.history, at.front(), q0, u0);
+  state_in_row(after, r.history, at.back(), q1, u1);
+  const std::vector<BodyMotion> b0 = bodies(before, q0, u0), b1 = bodies(after, q1, u1);
+  for (const char* leg : {"riser_main1", "main1", "riser_main2", "main2"}) {
+    EXPECT_LE((named(b1, leg).r_N - named(b0, leg).r_N).norm(), 1e-9) << leg;
+    EXPECT_LE((named(b1, leg).v_N - named(b0, leg).v_N).norm(), 1e-9) << leg;
+  }
+  // The part leaves with the velocity of its CG on the rotating payload.
+  using L = system::ClusterLayout<2, system::AttachmentForm::kPayload>;
+  system::WorkspaceOf<L> ws;
+  system::evaluate<L>(before, 0.0, Vec<L::kNq>(q0), Vec<L::kNu>(u0), ws);
+  const auto& pay = ws.kin[0];
+  const Vec3 v_part = pay.cg.v_N + pay.w_NB_N.cross(pay.C_N_B * part.r_cg_O1_B1_m);
+  const Vec3 p0 = momentum(b0), p1 = momentum(b1) + part.mass_kg * v_part;
+  EXPECT_LE((p1 - p0).norm(), 1e-10 * p0.norm());
+  EXPECT_DOUBLE_EQ(named(b1, "payload").mass_kg, named(b0, "payload").mass_kg - 5000.0);
+}
+
+TEST(Sequence, SrbFullSequenceLandsAtTheSourcedSpeed) {
+  const io::Scenario sc =
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_full_sequence.toml");
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kGround) << r.message;
+  // CLUSTERS.md 6a: water impact at 22.9 m/s on three mains, within 5 %.
+  EXPECT_NEAR(-r.metrics.final_velocity_N.x(), 22.9, 0.05 * 22.9);
+  ASSERT_EQ(r.stages.size(), 4u);
+  EXPECT_EQ(r.stages[0].altitude_m, 4787.0);
+  EXPECT_EQ(r.stages[2].event, "frustum_separation");
+  EXPECT_NEAR(r.stages[2].altitude_m, 1821.0, 1e-6);
+  EXPECT_NEAR(r.stages[3].t_s - r.stages[2].t_s, 20.0, 1e-9);
+  // The canopies' columns appear and end with them.
+  const TimeHistory& h = r.history;
+  const std::size_t first = 0, last = h.rows() - 1;
+  EXPECT_FALSE(std::isnan(column(h, first, "riser_tension_pilot")));
+  EXPECT_TRUE(std::isnan(column(h, first, "riser_tension_drogue")));
+  EXPECT_TRUE(std::isnan(column(h, first, "riser_tension_main1")));
+  EXPECT_TRUE(std::isnan(column(h, last, "riser_tension_pilot")));
+  EXPECT_TRUE(std::isnan(column(h, last, "riser_tension_drogue")));
+  EXPECT_FALSE(std::isnan(column(h, last, "riser_tension_main3")));
+  // Each main opened once: an opening-load factor per canopy.
+  for (const CanopyMetrics& c : r.metrics.canopies) {
+    EXPECT_TRUE(std::isfinite(c.opening_load_factor)) << c.name;
+  }
+}
+
+// A sequence input error: a ScenarioError whose message holds every fragment.
+void expect_error(const std::string& events, const std::vector<std::string>& fragments) {
+  ClusterOptions o;
+  o.canopies = 3;
+  o.extra = events;
+  try {
+    io::scenario_from_toml(cluster_toml(o), "<bad>");
+    ADD_FAILURE() << "accepted: " << events;
+  } catch (const io::ScenarioError& e) {
+    for (const std::string& f : fragments) EXPECT_THAT(e.what(), HasSubstr(f)) << events;
+  }
+}
+
+TEST(SequenceErrors, UnknownNamesCyclesAndImpossibleActions) {
+  expect_error("[[event]]\nname = \"x\"\nwhen = { after = \"nope\" }\n",
+               {"event[0].when.after", "no [[event]] is named \"nope\""});
+  expect_error(
+      "[[event]]\nname = \"a\"\nwhen = { after = \"b\" }\n[[event]]\nname = \"b\"\nwhen = { "
+      "after = \"a\" }\n",
+      {"cycle", "a -> b -> a"});
+  expect_error(
+      "[[event]]\nname = \"x\"\nwhen = { time_s = 1 }\nactions = [{ deploy = \"main9\" "
+      "}]\n",
+      {"event[0].actions[0].deploy", "no [[canopy]] is named \"main9\""});
+  expect_error(
+      "[[event]]\nname = \"x\"\nwhen = { time_s = 1 }\nactions = [{ release = \"main1\" }]\n"
+      "[[event]]\nname = \"y\"\nwhen = { time_s = 2 }\nactions = [{ release = \"main1\" }]\n",
+      {"event[1].actions[0].release", "already released by event \"x\""});
+  expect_error(
+      "[[event]]\nname = \"x\"\nwhen = { time_s = 1 }\nactions = [{ release = \"main1\" "
+      "}, { reef_cut = \"main1\" }]\n",
+      {"event[0].actions[1]"});
+  expect_error(
+      "[[event]]\nname = \"x\"\nwhen = { time_s = 1 }\nactions = [{ jettison = \"all\", "
+      "mass_kg = 69321.0, cg_m = [0, 0, 0] }]\n",
+      {"event[0].actions[0].mass_kg", "less than the payload's mass"});
+  expect_error("[[event]]\nname = \"x\"\nwhen = { time_s = 1 }\nwhen_any = [{ time_s = 2 }]\n",
+               {"event[0]", "expected one trigger"});
+  expect_error(
+      "[[event]]\nname = \"x\"\nwhen = { time_s = 1 }\nactions = [{ release = \"main1\", "
+      "deploy = \"main2\" }]\n",
+      {"expected exactly one of"});
+  expect_error("[[event]]\nname = \"x\"\nwhen = { time_s = 1, altitud_below_m = 3 }\n",
+               {"altitud_below_m"});
+  expect_error("[[event]]\nname = \"x\"\nwhen = { line_stretch = \"main7\" }\n",
+               {"event[0].when.line_stretch", "main7"});
+}
+
+TEST(SequenceErrors, TriggersThatCanNeverFireAreWarnings) {
+  ClusterOptions o;
+  o.canopies = 2;
+  o.end_time_s = 5.0;
+  o.extra = "[[event]]\nname = \"late\"\nwhen = { time_s = 6.0 }\n";
+  const io::Scenario sc = io::scenario_from_toml(cluster_toml(o), "<warn>");
+  ASSERT_EQ(sc.warnings.size(), 1u);
+  EXPECT_THAT(sc.warnings[0], HasSubstr("event[0].when.time_s"));
+  EXPECT_THAT(sc.warnings[0], HasSubstr("never fires"));
+}
+
+}  // namespace
+}  // namespace prps::sim
