@@ -87,6 +87,7 @@ install: package-build
 STUDIES := e2e_fixed_geometry e2e_60mps srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
   srb_riser_mass srb_no_apparent_mass srb_canopy_pitch_damping
 CLUSTERS := srb_three_mains srb_two_mains orion_like_mains orion_like_one_main_out
+SEQUENCES := srb_full_sequence
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
 	$(BUILD_DIR)/prps run scenarios/srb_validation.toml -o $(RESULTS)/srb_validation
@@ -96,6 +97,10 @@ run: build
 	for s in $(CLUSTERS); do $(BUILD_DIR)/prps run scenarios/$$s.toml -o $(RESULTS)/clusters/$$s && \
 	  $(PYTHON) tools/plot_cluster.py $(RESULTS)/clusters/$$s && \
 	  $(BUILD_DIR)/prps report $(RESULTS)/clusters/$$s || exit 1; done
+	@# Staged sequences (issue 13): history, summary with the stage table, sequence figure, report.
+	for s in $(SEQUENCES); do $(BUILD_DIR)/prps run scenarios/$$s.toml -o $(RESULTS)/sequences/$$s && \
+	  $(PYTHON) tools/plot_sequence.py $(RESULTS)/sequences/$$s && \
+	  $(BUILD_DIR)/prps report $(RESULTS)/sequences/$$s || exit 1; done
 	@# The Orion-like one-out campaign (issue 12): its first 500 runs (the file holds 10 000).
 	$(BUILD_DIR)/prps mc scenarios/campaigns/orion_like_one_main_out_dispersion.toml --runs 500 \
 	  -o $(RESULTS)/mc_orion_one_out

@@ -29,7 +29,8 @@ install(FILES ${PROJECT_BINARY_DIR}/prpsConfig.cmake ${PROJECT_BINARY_DIR}/prpsC
 
 set(PRPS_SHARE ${CMAKE_INSTALL_DATADIR}/prps)
 install(DIRECTORY scenarios examples docs DESTINATION ${PRPS_SHARE})
-install(PROGRAMS tools/plot.py tools/plot_cluster.py tools/plot_compare.py tools/plot_mc.py DESTINATION ${PRPS_SHARE}/tools)
+install(PROGRAMS tools/plot.py tools/plot_cluster.py tools/plot_compare.py tools/plot_mc.py
+                 tools/plot_sequence.py DESTINATION ${PRPS_SHARE}/tools)
 install(FILES README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The man page, generated from the command's own --help and --version.

@@ -1,0 +1,50 @@
+"""Staged sequences from Python (issue 13): the stage table, the canopies' columns that appear and
+end, the final state's names, and the sequence figure of tools/plot_sequence.py."""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+
+import prps
+from conftest import SOURCE_DIR, load_json, run_cli
+
+
+def test_stage_table_and_columns():
+    r = prps.simulate(prps.Scenario.load("scenarios/srb_full_sequence.toml"))
+    assert r.status == "ground"
+    assert [s["event"] for s in r.stages] == [
+        "start", "drogue_deploy", "frustum_separation", "nozzle_jettison"]
+    sep = r.stages[2]
+    assert math.isclose(sep["altitude_m"], 1821.0, abs_tol=1e-6)
+    assert sep["trigger"] == "altitude_below_m = 1821"
+    assert [c["name"] for c in sep["canopies"]] == ["main1", "main2", "main3"]
+    assert all(c["peak_riser_tension_N"] > 0 for c in sep["canopies"])
+    # The drogue's tension is NaN before it deploys and after it leaves, a number in between.
+    t, drogue = r.time, r["riser_tension_drogue_N"]
+    deployed = (t > r.stages[1]["t_s"]) & (t < sep["t_s"])
+    assert np.isnan(drogue[t < r.stages[1]["t_s"]]).all()
+    assert np.isfinite(drogue[deployed]).all()
+    assert np.isnan(drogue[t > sep["t_s"]]).all()
+    # The final state is the three-mains system's.
+    assert "theta_riser_main3" in r.q_final_names and "theta_riser_pilot" not in r.q_final_names
+    assert len(r.q_final_names) == len(r.q_final)
+    assert r.summary["stages"] == r.stages
+
+
+def test_sequence_figure(tmp_path):
+    run = tmp_path / "seq"
+    assert run_cli("run", "scenarios/srb_full_sequence.toml", "-o", run).returncode == 0
+    assert "frustum_separation" in run_cli("run", "scenarios/srb_full_sequence.toml", "-o",
+                                           tmp_path / "again").stdout
+    script = SOURCE_DIR / "tools" / "plot_sequence.py"
+    proc = subprocess.run([sys.executable, str(script), str(run)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert (run / "sequence.png").stat().st_size > 10_000
+    assert load_json(run / "summary.json")["layout"]["sequence"] is True
+    # A run without a sequence has nothing to draw: exit 2 with a message.
+    plain = tmp_path / "plain"
+    assert run_cli("run", "scenarios/vacuum_check.toml", "-o", plain).returncode == 0
+    proc = subprocess.run([sys.executable, str(script), str(plain)], capture_output=True, text=True)
+    assert proc.returncode == 2 and "no staged sequence" in proc.stderr
