@@ -12,9 +12,10 @@ namespace {
 void run_scenario(benchmark::State& state, const char* name) {
   const prps::io::Scenario sc =
       prps::io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + name + ".toml");
-  const prps::system::PrpsModel model(sc.params);
   for (auto _ : state) {
-    prps::sim::RunResult r = prps::sim::simulate(model, sc.q0, sc.u0, sc.integrator, sc.run);
+    // The scenario's own entry point: a staged sequence builds a model per part, and that cost
+    // belongs to the run; for the others building the model is ~1 % of a run.
+    prps::sim::RunResult r = prps::io::simulate_scenario(sc);
     benchmark::DoNotOptimize(r.t_final_s);
     state.counters["steps"] = static_cast<double>(r.steps);
   }
@@ -32,8 +33,14 @@ void BM_SrbThreeMainsRun(benchmark::State& state) {
   run_scenario(state, "srb_three_mains");
 }
 
+// The SRB's whole recovery sequence from 4787 m (issue 13 target: <= 10x the SRB validation run).
+void BM_SrbFullSequenceRun(benchmark::State& state) {
+  run_scenario(state, "srb_full_sequence");
+}
+
 BENCHMARK(BM_SrbValidationRun)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EndToEndRun)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SrbThreeMainsRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SrbFullSequenceRun)->Unit(benchmark::kMillisecond);
 
 }  // namespace
