@@ -7,7 +7,8 @@ import prps
 from conftest import SCENARIOS, cli_error, load_json, run_cli
 
 # docs/cli.md exit codes by run status.
-EXIT_CODE = {"completed": 0, "ground": 0, "diverged": 3, "singularity": 4, "step_budget": 5}
+EXIT_CODE = {"completed": 0, "ground": 0, "diverged": 3, "singularity": 4, "step_budget": 5,
+             "sequence_error": 8}
 
 
 def without_wall_time(summary):

@@ -409,3 +409,64 @@ TEST(SequenceErrors, TriggersThatCanNeverFireAreWarnings) {
 
 }  // namespace
 }  // namespace prps::sim
+
+namespace prps::sim {
+namespace {
+
+TEST(Sequence, CutFailureReleasesTheLegAfterItsLineStretch) {
+  // srb_three_mains with main2's riser cut 5 s after its line stretch (1.48 s): CLUSTERS.md 3.
+  std::string text = scenario_text("srb_three_mains.toml");
+  const std::string key = "line_stretch_time_s = 1.48";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at, "failure = \"cut\"\ncut_time_s = 5.0\n");
+  const io::Scenario sc = io::scenario_from_toml(text, "<cut>");
+  ASSERT_TRUE(sc.sequence);
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kGround) << r.message;
+  ASSERT_EQ(r.stages.size(), 2u);
+  EXPECT_EQ(r.stages[1].event, "cut_main2");
+  EXPECT_NEAR(r.stages[1].t_s, 6.48, 1e-12);
+  const TimeHistory& h = r.history;
+  EXPECT_TRUE(std::isnan(column(h, h.rows() - 1, "riser_tension_main2")));
+  EXPECT_FALSE(std::isnan(column(h, h.rows() - 1, "riser_tension_main1")));
+  // Two mains land faster than three.
+  const RunResult three = io::simulate_scenario(
+      io::scenario_from_toml(scenario_text("srb_three_mains.toml"), "<three>"));
+  EXPECT_GT(-r.metrics.final_velocity_N.x(), -three.metrics.final_velocity_N.x() * 1.1);
+  // "cut" needs the [[canopy]] form.
+  std::string one = scenario_text("end_to_end.toml");
+  one.insert(one.find("line_stretch_time_s = 1.28"), "failure = \"cut\"\ncut_time_s = 5.0\n");
+  EXPECT_THROW(io::scenario_from_toml(one, "<one>"), io::ScenarioError);
+}
+
+}  // namespace
+}  // namespace prps::sim
+
+namespace prps::sim {
+namespace {
+
+TEST(Sequence, AnActionOnACanopyNotYetAttachedEndsTheRunKeepingWhatFlew) {
+  ClusterOptions o;
+  o.canopies = 3;
+  o.end_time_s = 3.0;
+  o.extra = R"(
+[[event]]
+name = "early_release"
+when = { time_s = 1.0 }
+actions = [{ release = "main3" }]
+[[event]]
+name = "late_deploy"
+when = { time_s = 2.0 }
+actions = [{ deploy = "main3" }]
+)";
+  const io::Scenario sc = io::scenario_from_toml(cluster_toml(o), "<wrong state>");
+  const RunResult r = io::simulate_scenario(sc);
+  EXPECT_EQ(r.status, RunStatus::kSequenceError);
+  EXPECT_THAT(r.message, HasSubstr("releases canopy 'main3', which is not attached"));
+  EXPECT_EQ(r.t_final_s, 1.0);
+  EXPECT_GT(r.history.rows(), 10u);
+}
+
+}  // namespace
+}  // namespace prps::sim

@@ -38,6 +38,7 @@ enum ExitCode : int {
   kStepBudget = 5,
   kWallTimeBudget = 6,
   kStalled = 7,
+  kSequenceError = 8,
   // 130 / 143: interrupted by SIGINT / SIGTERM (128 + the signal), with the outputs written.
 };
 
@@ -57,6 +58,8 @@ int exit_code(prps::sim::RunStatus s) {
       return kWallTimeBudget;
     case prps::sim::RunStatus::kStalled:
       return kStalled;
+    case prps::sim::RunStatus::kSequenceError:
+      return kSequenceError;
     case prps::sim::RunStatus::kInterrupted:
       return prps::cli::StopSignals::exit_code();
   }

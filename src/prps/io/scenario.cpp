@@ -213,11 +213,19 @@ std::vector<models::InflationStageParams> read_stages(std::vector<TableReader>& 
 }
 
 // Failure modes (CLUSTERS.md 3); the [P] factors are scenario inputs.
-void read_failure(TableReader& t, models::InflationParams& f) {
-  f.failure = t.enum_or("failure", models::InflationFailure::kNone,
-                        {{"none", models::InflationFailure::kNone},
-                         {"no_inflate", models::InflationFailure::kNoInflate},
-                         {"collapse", models::InflationFailure::kCollapse}});
+// "cut" (the riser severed, CLUSTERS.md 3) is not an inflation law: the canopy inflates as
+// scheduled until the cut, where a staging event releases its leg (read_cluster adds it).
+void read_failure(TableReader& t, models::InflationParams& f, std::optional<double>& cut_s) {
+  const std::string failure =
+      t.choice_or("failure", "none", {"none", "no_inflate", "collapse", "cut"});
+  f.failure = failure == "no_inflate" ? models::InflationFailure::kNoInflate
+              : failure == "collapse" ? models::InflationFailure::kCollapse
+                                      : models::InflationFailure::kNone;
+  if (failure == "cut") {
+    cut_s = t.number("cut_time_s", "s", Range::non_negative());
+  } else if (t.has("cut_time_s")) {
+    t.fail("cut_time_s", "only allowed with failure = \"cut\"");
+  }
   f.no_inflate_factor = t.number_or("no_inflate_factor", 0.01, "", {0.0, 1.0, false, true});
   if (f.failure == models::InflationFailure::kCollapse) {
     f.collapse_time_s = t.number("collapse_time_s", "s", Range::non_negative());
@@ -231,7 +239,7 @@ void read_failure(TableReader& t, models::InflationParams& f) {
 
 // Inflation schedule: Eq. 33's keys or a list of stages (CLUSTERS.md 3); durations and reef cuts
 // are counted from line stretch (MODEL.md 4).
-void read_inflation(TableReader t, system::ParachuteParams& p) {
+void read_inflation(TableReader t, system::ParachuteParams& p, std::optional<double>& cut_s) {
   models::InflationParams f;
   f.line_stretch_time_s = t.number("line_stretch_time_s", "s", Range::non_negative());
   std::vector<TableReader> stages;
@@ -261,7 +269,7 @@ void read_inflation(TableReader t, system::ParachuteParams& p) {
   }
   f.overinflation_relax_ratio =
       t.number_or("overinflation_relax_ratio", 0.5, "", Range::positive());
-  read_failure(t, f);
+  read_failure(t, f, cut_s);
   try {
     models::validate(f);
   } catch (const models::InflationStageError& e) {
@@ -274,15 +282,16 @@ void read_inflation(TableReader t, system::ParachuteParams& p) {
                         ? "line_stretch_time_s, inflation_duration_s, reef_cut_time_s, "
                           "disreef_duration_s, reef_ratio, exponent, overinflation_factor, "
                           "overinflation_relax_ratio, failure, no_inflate_factor, "
-                          "collapse_time_s, collapse_duration_s (or stages instead of the Eq. 33 "
-                          "keys)"
+                          "collapse_time_s, collapse_duration_s, cut_time_s (or stages instead "
+                          "of the Eq. 33 keys)"
                         : "line_stretch_time_s, stages, skip, overinflation_relax_ratio, failure, "
-                          "no_inflate_factor, collapse_time_s, collapse_duration_s");
+                          "no_inflate_factor, collapse_time_s, collapse_duration_s, cut_time_s");
 }
 
 // A canopy's mass model (the `canopy_table` sub-table: [parachute.canopy], or geometry in a
 // [[canopy]] section) or constant mass properties, its inflation and aerodynamics.
-void read_parachute(TableReader& t, std::string_view canopy_table, system::ParachuteParams& p) {
+void read_parachute(TableReader& t, std::string_view canopy_table, system::ParachuteParams& p,
+                    std::optional<double>* cut_s = nullptr) {
   if (t.has(canopy_table)) {
     // Variable mass properties from the canopy model: the constant inputs do not apply.
     for (const char* key : {"mass_kg", "apparent_mass_kg", "inertia_kg_m2", "cg_distance_m",
@@ -303,7 +312,17 @@ void read_parachute(TableReader& t, std::string_view canopy_table, system::Parac
     if (p.canopy) t.fail("contact_radius_m", "not allowed with a canopy model (it has a radius)");
     p.contact_radius_m = t.number("contact_radius_m", "m", Range::positive());
   }
-  if (t.has("inflation")) read_inflation(t.table("inflation"), p);
+  if (t.has("inflation")) {
+    std::optional<double> cut;
+    read_inflation(t.table("inflation"), p, cut);
+    if (cut && !cut_s) {
+      t.table("inflation")
+          .fail("failure",
+                "\"cut\" needs the [[canopy]] form (the cut releases the leg, and a "
+                "system keeps at least one canopy)");
+    }
+    if (cut_s) *cut_s = cut;
+  }
   if (t.has("aero")) {
     p.aero = read_aero(t.table("aero"), models::parachute_coefficients_table3());
     if (!p.canopy) {
@@ -565,7 +584,8 @@ constexpr std::size_t kMaxSequenceCanopies = 16;
 // deployment), [initial] with the payload's state. With a sequence (`stowed`: the canopies its
 // events deploy), every canopy goes into `legs` and only the others are attached at t = 0.
 void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* stowed,
-                  std::vector<sim::SequenceLeg>* legs) {
+                  std::vector<sim::SequenceLeg>* legs,
+                  std::vector<std::pair<std::string, double>>& cuts) {
   system::PrpsParams& p = sc.params;
   {
     TableReader t = root.table_or_empty("system");
@@ -637,7 +657,9 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
     }
     read_riser(t.table("riser"), leg.riser);
     const bool deployed_later = stowed && stowed->count(leg.name) > 0;
-    read_parachute(t, "geometry", leg.parachute);
+    std::optional<double> cut_s;
+    read_parachute(t, "geometry", leg.parachute, &cut_s);
+    if (cut_s) cuts.emplace_back(leg.name, *cut_s);
     sim::StateVector q = sim::StateVector::Zero(system::kNq), u = q;
     TableReader initial = t.table_or_empty("initial");
     std::vector<InitialEntry> entries{
@@ -758,6 +780,29 @@ void read_contact(TableReader& root, Scenario& sc) {
   });
 }
 
+// Failure "cut" (CLUSTERS.md 3): an event that releases the leg its cut_time_s after its line
+// stretch: the schedule's absolute line stretch for a canopy attached at t = 0, the located one
+// plus its lag for a canopy a sequence deploys.
+void add_cut_event(Scenario& sc, const std::string& canopy, double after_stretch_s) {
+  sim::SequenceEvent ev;
+  ev.name = "cut_" + canopy;
+  const auto leg = std::find_if(sc.sequence->legs.begin(), sc.sequence->legs.end(),
+                                [&](const sim::SequenceLeg& l) { return l.params.name == canopy; });
+  if (leg->attached_at_start) {
+    ev.trigger.any = {
+        {{sim::ConditionKind::kTime,
+          leg->params.parachute.inflation->line_stretch_time_s + after_stretch_s, ""}}};
+  } else {
+    ev.trigger.any = {{{sim::ConditionKind::kLineStretch, 0.0, canopy}}};
+    ev.delay_s = leg->inflation_lag_s + after_stretch_s;
+  }
+  sim::Action release;
+  release.kind = sim::ActionKind::kRelease;
+  release.canopy = canopy;
+  ev.actions.push_back(release);
+  sc.sequence->events.push_back(std::move(ev));
+}
+
 }  // namespace
 
 Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
@@ -775,6 +820,7 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   }
   read_environment(root.table_or_empty("environment"), sc.params.environment);
   std::optional<SequenceReading> sequence;
+  std::vector<std::pair<std::string, double>> cuts;  // failure "cut": canopy, time from stretch
   if (root.has("event")) {
     if (!root.has("canopy")) {
       root.fail("event", "a staged sequence needs [[canopy]] sections (each canopy named)");
@@ -792,7 +838,7 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
     sc.sequence.emplace();
     sc.sequence->events = sequence->events;
     const std::set<std::string> stowed = deployed_canopies(*sequence);
-    read_cluster(root, sc, &stowed, &sc.sequence->legs);
+    read_cluster(root, sc, &stowed, &sc.sequence->legs, cuts);
     sc.params.name_canopies = true;
   } else if (root.has("canopy")) {
     for (const char* key : {"riser", "parachute", "deployment"}) {
@@ -802,7 +848,14 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
                                    key));
       }
     }
-    read_cluster(root, sc, nullptr, nullptr);
+    // Every canopy is a sequence leg, in case a cut makes this a sequence (below).
+    std::vector<sim::SequenceLeg> legs;
+    read_cluster(root, sc, nullptr, &legs, cuts);
+    if (!cuts.empty()) {
+      sc.sequence.emplace();
+      sc.sequence->legs = std::move(legs);
+      sc.params.name_canopies = true;
+    }
   } else {
     read_one_canopy(root, sc);
   }
@@ -814,6 +867,7 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   if (sequence) {
     check_sequence(*sequence, sc.sequence->legs, sc.params.payload.mass_kg, sc.run, sc.warnings);
   }
+  for (const auto& [canopy, after_stretch_s] : cuts) add_cut_event(sc, canopy, after_stretch_s);
   // A run that stops at the ground cannot start there or below it (it would fly underground until
   // something else stopped it).
   const system::LayoutId layout{static_cast<int>(sc.params.legs.size()), sc.params.attachment};

@@ -112,12 +112,18 @@ class SequenceRunner {
     part_run.stop_conditions.clear();
     while (true) {
       // Everything that happens at this instant, then the next part.
-      const bool stop = process_instant(t, fired_condition, targets);
+      try {
+        if (process_instant(t, fired_condition, targets)) break;
+      } catch (const std::invalid_argument& e) {
+        // An action on a canopy in the wrong state, a jettison the payload cannot give.
+        result_.status = RunStatus::kSequenceError;
+        result_.message = fmt::format("at t = {:.6f} s: {}", t, e.what());
+        break;
+      }
       const system::PrpsParams params = current_params();
-      if (stop || finished_) break;
       if (params.legs.empty() ||
           params.legs.size() > static_cast<std::size_t>(system::kMaxCanopies)) {
-        result_.status = RunStatus::kCompleted;
+        result_.status = RunStatus::kSequenceError;
         result_.message = fmt::format(
             "the sequence leaves {} canopies attached at t = {:.6f} s; prps flies 1 to {} "
             "(a payload without a canopy is not modelled): the run ends here",

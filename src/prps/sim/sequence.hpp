@@ -84,9 +84,9 @@ std::string describe(const Trigger& trigger);
 /// Flies the sequence from (q0, u0) of the system `start` (its legs: those attached at the start,
 /// in the file's order). The result is one RunResult over every part: the merged history, every
 /// event (the sequence's own with kind kTrigger), metrics over the whole run by canopy name, the
-/// stage table, and the status and message of the part that ended it (a `stop` action: completed).
-/// Never throws for a failing run; std::invalid_argument for a sequence that names what the
-/// scenario does not have (the reader checks that first).
+/// stage table, and the status and message of the part that ended it (a `stop` action: completed;
+/// an action on a canopy in the wrong state, or a system of no canopy or more than kMaxCanopies:
+/// kSequenceError, with what was flown kept). Never throws for a failing run.
 RunResult simulate_sequence(const system::PrpsParams& start, const SequenceParams& sequence,
                             const StateVector& q0, const StateVector& u0,
                             const IntegratorSettings& integrator, const RunSettings& run,

@@ -57,6 +57,8 @@ const char* to_string(RunStatus status) {
       return "interrupted";
     case RunStatus::kTriggered:
       return "triggered";
+    case RunStatus::kSequenceError:
+      return "sequence_error";
   }
   return "unknown";
 }

@@ -95,9 +95,10 @@ enum class RunStatus {
   kSingularity,
   kStepBudget,
   kWallTimeBudget,
-  kStalled,      // the stall rule of RunSettings
-  kInterrupted,  // the RunWatcher asked to stop (a signal, Ctrl-C)
-  kTriggered,    // a StopCondition of RunSettings fired (a part of a staged sequence ends)
+  kStalled,        // the stall rule of RunSettings
+  kInterrupted,    // the RunWatcher asked to stop (a signal, Ctrl-C)
+  kTriggered,      // a StopCondition of RunSettings fired (a part of a staged sequence ends)
+  kSequenceError,  // a staged sequence reached a system prps cannot fly (sim/sequence.hpp)
 };
 const char* to_string(RunStatus status);
 
