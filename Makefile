@@ -87,7 +87,8 @@ install: package-build
 STUDIES := e2e_fixed_geometry e2e_60mps srb_riser_K1e6 srb_riser_K3e6 srb_riser_K1e8 srb_riser_rigid \
   srb_riser_mass srb_no_apparent_mass srb_canopy_pitch_damping
 CLUSTERS := srb_three_mains srb_two_mains orion_like_mains orion_like_one_main_out
-SEQUENCES := srb_full_sequence
+SEQUENCES := srb_full_sequence srb_full_sequence_skipped_stage orion_like_full_sequence \
+  orion_like_full_sequence_skipped_stage orion_like_one_drogue_out
 run: build
 	$(BUILD_DIR)/prps run $(SCENARIO) -o $(RESULTS)
 	$(BUILD_DIR)/prps run scenarios/srb_validation.toml -o $(RESULTS)/srb_validation

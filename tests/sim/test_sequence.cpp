@@ -470,3 +470,52 @@ actions = [{ deploy = "main3" }]
 
 }  // namespace
 }  // namespace prps::sim
+
+namespace prps::sim {
+namespace {
+
+TEST(Sequence, OrionLikeFullSequenceAndItsOneDrogueOutVariant) {
+  const auto fly = [](const char* file) {
+    const io::Scenario sc = io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/" + file);
+    return io::simulate_scenario(sc);
+  };
+  const RunResult nominal = fly("orion_like_full_sequence.toml");
+  ASSERT_EQ(nominal.status, RunStatus::kGround) << nominal.message;
+  ASSERT_GE(nominal.stages.size(), 3u);
+  // Drogues away at 2743 m and ~58.1 m/s (CLUSTERS.md 6b, the drogues' C_D0 fitted to it).
+  EXPECT_EQ(nominal.stages[1].event, "drogue_release");
+  EXPECT_NEAR(nominal.stages[1].altitude_m, 2743.0, 1e-6);
+  EXPECT_NEAR(nominal.stages[1].speed_m_per_s, 58.1, 0.05 * 58.1);
+  // On three mains: below the 10.06 m/s two-main requirement at standard sea level.
+  EXPECT_LT(nominal.metrics.final_rate_of_descent_sl_m_per_s, 10.06);
+  EXPECT_GT(nominal.metrics.final_rate_of_descent_sl_m_per_s, 7.0);
+  // One drogue out: faster at the release, heavier main loads.
+  const RunResult out = fly("orion_like_one_drogue_out.toml");
+  ASSERT_EQ(out.status, RunStatus::kGround) << out.message;
+  EXPECT_GT(out.stages[1].speed_m_per_s, nominal.stages[1].speed_m_per_s * 1.2);
+  EXPECT_LT(out.stages[1].t_s, nominal.stages[1].t_s);
+  double peak_nominal = 0.0, peak_out = 0.0;
+  for (const CanopyMetrics& c : nominal.metrics.canopies) {
+    if (c.name.rfind("main", 0) == 0) peak_nominal = std::max(peak_nominal, c.peak_riser_tension_N);
+  }
+  for (const CanopyMetrics& c : out.metrics.canopies) {
+    if (c.name.rfind("main", 0) == 0) peak_out = std::max(peak_out, c.peak_riser_tension_N);
+  }
+  EXPECT_GT(peak_out, peak_nominal);
+}
+
+TEST(SequenceErrors, SkipNeedsAStagesList) {
+  std::string text = scenario_text("srb_full_sequence.toml");
+  text.insert(text.find("  { extract = \"main3\", by = \"drogue\" },"),
+              "  { skip = \"main1\", stage = 0 },\n");
+  try {
+    io::scenario_from_toml(text, "<skip>");
+    ADD_FAILURE() << "accepted";
+  } catch (const io::ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("actions[3].stage"));
+    EXPECT_THAT(e.what(), HasSubstr("needs a stages list"));
+  }
+}
+
+}  // namespace
+}  // namespace prps::sim

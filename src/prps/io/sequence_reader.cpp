@@ -231,6 +231,14 @@ void check_sequence(SequenceReading& r, const std::vector<sim::SequenceLeg>& leg
         t.fail(key, fmt::format("canopy \"{}\" has no [canopy.inflation] schedule to {}", a.canopy,
                                 a.kind == ActionKind::kReefCut ? "cut" : "skip a stage of"));
       }
+      if (a.kind == ActionKind::kSkip) {
+        const auto& inf = legs[leg_of[a.canopy]].params.parachute.inflation;
+        if (inf->stages.empty() || a.stage + 2 > static_cast<int>(inf->stages.size())) {
+          t.fail("stage", fmt::format("canopy \"{}\" has {} inflation stages: a skipped stage k "
+                                      "needs a stages list with a stage k + 1",
+                                      a.canopy, inf->stages.size()));
+        }
+      }
     }
     // Acting on a canopy after this event has released it.
     std::set<std::string> released_here;
