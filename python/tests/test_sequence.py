@@ -48,3 +48,21 @@ def test_sequence_figure(tmp_path):
     assert run_cli("run", "scenarios/vacuum_check.toml", "-o", plain).returncode == 0
     proc = subprocess.run([sys.executable, str(script), str(plain)], capture_output=True, text=True)
     assert proc.returncode == 2 and "no staged sequence" in proc.stderr
+
+
+def test_campaign_over_a_sequence(tmp_path):
+    # Trigger thresholds, delays and lags are dispersible keys (event.<name>.<key>).
+    out = tmp_path / "mc"
+    proc = run_cli("mc", "scenarios/campaigns/srb_full_sequence_dispersion.toml", "--runs", "4",
+                   "-o", out, "--no-plot")
+    assert proc.returncode == 0, proc.stderr
+    lines = (out / "runs.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [line.split(",") for line in lines[1:]]
+    assert len(rows) == 4
+    col = header.index("event.frustum_separation.when.altitude_below_m")
+    assert len({r[col] for r in rows}) == 4
+    status = header.index("status")
+    assert all(r[status] == "ground" for r in rows)
+    speed = header.index("touchdown_vertical_speed_m_per_s")
+    assert all(20.0 < float(r[speed]) < 26.0 for r in rows)
