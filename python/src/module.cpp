@@ -448,6 +448,14 @@ q_final and u_final are in SI (rad, rad/s, m, m/s) like summary["final"].)doc")
           "altitude_m, speed_m_per_s, dynamic_pressure_Pa and each canopy's peak riser tension "
           "in the stage; empty without [[event]] sections")
       .def_property_readonly(
+          "released",
+          [](const Result& r) {
+            const nlohmann::json s = io::run_summary(r.scenario, r.run, false);
+            return to_python(s.contains("released") ? s.at("released") : nlohmann::json::array());
+          },
+          "A staged sequence's released legs that flew on (summary.json 'released'): canopy, "
+          "carrier, t_release_s, status, landing (speed, east, north, distance from the payload)")
+      .def_property_readonly(
           "summary",
           [](const Result& r) { return to_python(io::run_summary(r.scenario, r.run, true)); },
           "summary.json as a dict (including statistics.wall_time_s)")

@@ -31,6 +31,11 @@ def test_stage_table_and_columns():
     assert "theta_riser_main3" in r.q_final_names and "theta_riser_pilot" not in r.q_final_names
     assert len(r.q_final_names) == len(r.q_final)
     assert r.summary["stages"] == r.stages
+    # The drogue carries the frustum away and lands on its own.
+    [drogue] = r.released
+    assert drogue["canopy"] == "drogue" and drogue["carrier"] == "frustum"
+    assert drogue["status"] == "ground"
+    assert drogue["landing"]["distance_from_payload_m"] > 0
 
 
 def test_sequence_figure(tmp_path):
@@ -42,7 +47,11 @@ def test_sequence_figure(tmp_path):
     proc = subprocess.run([sys.executable, str(script), str(run)], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert (run / "sequence.png").stat().st_size > 10_000
-    assert load_json(run / "summary.json")["layout"]["sequence"] is True
+    summary = load_json(run / "summary.json")
+    assert summary["layout"]["sequence"] is True
+    released = run / summary["released"][0]["history"]
+    assert released.name == "history_released_drogue.csv"
+    assert released.read_text().startswith("t_s,")
     # A run without a sequence has nothing to draw: exit 2 with a message.
     plain = tmp_path / "plain"
     assert run_cli("run", "scenarios/vacuum_check.toml", "-o", plain).returncode == 0

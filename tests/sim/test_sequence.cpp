@@ -512,8 +512,65 @@ TEST(SequenceErrors, SkipNeedsAStagesList) {
     io::scenario_from_toml(text, "<skip>");
     ADD_FAILURE() << "accepted";
   } catch (const io::ScenarioError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("actions[3].stage"));
+    EXPECT_THAT(e.what(), HasSubstr("actions[4].stage"));
     EXPECT_THAT(e.what(), HasSubstr("needs a stages list"));
+  }
+}
+
+}  // namespace
+}  // namespace prps::sim
+
+namespace prps::sim {
+namespace {
+
+TEST(Sequence, AReleasedLegFliesOnFromWhereItWas) {
+  // The SRB's drogue carries the frustum away at 1821 m and flies on to the water.
+  const io::Scenario sc =
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_full_sequence.toml");
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kGround) << r.message;
+  ASSERT_EQ(r.released.size(), 1u);
+  const ReleasedFlight& f = r.released[0];
+  EXPECT_EQ(f.canopy, "drogue");
+  EXPECT_EQ(f.carrier, "frustum");
+  ASSERT_EQ(f.run.status, RunStatus::kGround) << f.run.message;
+  EXPECT_GT(f.run.t_final_s, r.t_final_s);  // the lighter system comes down later
+  // At the release the leg's bodies are where they were, with the same relative motion.
+  const TimeHistory& main = r.history;
+  const TimeHistory& own = f.run.history;
+  std::size_t before = 0;
+  for (std::size_t k = 0; k < main.rows(); ++k) {
+    if (main.at(k, 0) <= f.t_release_s && !std::isnan(column(main, k, "L_riser_drogue")))
+      before = k;
+  }
+  ASSERT_EQ(main.at(before, 0), f.t_release_s);
+  ASSERT_EQ(own.at(0, 0), f.t_release_s);
+  for (const char* c :
+       {"r_NO2_drogue_N_x", "r_NO2_drogue_N_y", "r_NO3_drogue_N_x", "r_NO3_drogue_N_z",
+        "r_NJ1_drogue_N_x", "r_NJ1_drogue_N_y", "r_NJ2_drogue_N_z"}) {
+    EXPECT_NEAR(column(own, 0, c), column(main, before, c), 1e-9 * 2000.0) << c;
+  }
+  for (const char* c : {"theta_riser_drogue", "psi_riser_drogue", "theta_par_drogue",
+                        "phi_par_drogue", "L_riser_drogue", "theta_riser_dot_drogue",
+                        "phi_par_dot_drogue", "L_riser_dot_drogue", "p_pay", "q_pay", "r_pay"}) {
+    EXPECT_EQ(column(own, 0, c), column(main, before, c)) << c;
+  }
+  // Its carrier is the frustum: 1800 kg; without fly_on nothing is flown.
+  std::string text = scenario_text("srb_full_sequence.toml");
+  const std::string fly = ", fly_on = true, carrier = \"frustum\"";
+  text.erase(text.find(fly), fly.size());
+  EXPECT_TRUE(io::simulate_scenario(io::scenario_from_toml(text, "<no fly>")).released.empty());
+}
+
+TEST(SequenceErrors, ACarrierIsAPartJettisonedBefore) {
+  std::string text = scenario_text("srb_full_sequence.toml");
+  text.replace(text.find("carrier = \"frustum\""), 19, "carrier = \"nose_cap\"");
+  try {
+    io::scenario_from_toml(text, "<carrier>");
+    ADD_FAILURE() << "accepted";
+  } catch (const io::ScenarioError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("actions[1].carrier"));
+    EXPECT_THAT(e.what(), HasSubstr("jettisons a part named \"nose_cap\""));
   }
 }
 

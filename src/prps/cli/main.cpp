@@ -86,12 +86,25 @@ int run_command(const std::string& scenario_file, const std::string& out_dir, bo
     watcher.finish();
     // The history and the summary are written even when a second signal is on its way.
     stream.finish();
+    for (const prps::sim::ReleasedFlight& f : r.released) {
+      prps::io::write_file_atomically(
+          (std::filesystem::path(out_dir) / prps::io::released_history_file(f.canopy)).string(),
+          prps::io::history_csv(f.run.history));
+    }
     prps::io::write_file_atomically(json, prps::io::run_summary(sc, r, wall_time).dump(2) + "\n");
   }
   std::cout << fmt::format("{}: {} at t = {:.4f} s ({} steps, {} rejected, {:.3f} s wall)\n{}\n",
                            sc.name, prps::sim::to_string(r.status), r.t_final_s, r.steps,
                            r.rejected_steps, r.wall_time_s, r.message);
   if (!r.stages.empty()) std::cout << prps::io::stage_table_text(r.stages);
+  for (const prps::sim::ReleasedFlight& f : r.released) {
+    std::cout << fmt::format("released {} (released at t = {:.3f} s): {} at t = {:.3f} s{}\n",
+                             f.canopy, f.t_release_s, prps::sim::to_string(f.run.status),
+                             f.run.t_final_s,
+                             f.run.status == prps::sim::RunStatus::kGround
+                                 ? fmt::format(", {:.2f} m/s", -f.run.metrics.final_velocity_N.x())
+                                 : std::string());
+  }
   std::cout << fmt::format("wrote {} and {}\n", csv, json);
   return exit_code(r.status);
 }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -126,6 +127,10 @@ nlohmann::json named_values(const std::vector<sim::Column>& columns, std::size_t
     j[columns[first + static_cast<std::size_t>(i)].name] = values[i];
   }
   return j;
+}
+
+std::string released_history_file(const std::string& canopy) {
+  return "history_released_" + canopy + ".csv";
 }
 
 nlohmann::json stage_table(const std::vector<sim::StageRecord>& stages) {
@@ -322,6 +327,35 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
   }
   s["canopies"] = canopies;
   if (sequence) s["stages"] = stage_table(result.stages);
+  if (!result.released.empty()) {
+    nlohmann::json released = nlohmann::json::array();
+    for (const sim::ReleasedFlight& f : result.released) {
+      const sim::RunMetrics& rm = f.run.metrics;
+      const bool down = f.run.status == sim::RunStatus::kGround;
+      released.push_back(
+          {{"canopy", f.canopy},
+           {"carrier", f.carrier.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.carrier)},
+           {"t_release_s", f.t_release_s},
+           {"status", sim::to_string(f.run.status)},
+           {"message", f.run.message},
+           {"t_final_s", f.run.t_final_s},
+           {"history", released_history_file(f.canopy)},
+           {"peak_riser_tension_N", rm.peak_riser_tension_N},
+           {"landing", nullptr}});
+      if (down) {
+        // How far from the payload's landing point (null while the payload has not landed).
+        const double apart =
+            std::hypot(rm.final_east_m - m.final_east_m, rm.final_north_m - m.final_north_m);
+        released.back()["landing"] = {
+            {"vertical_speed_m_per_s", -rm.final_velocity_N.x()},
+            {"speed_m_per_s", rm.final_velocity_N.norm()},
+            {"east_m", rm.final_east_m},
+            {"north_m", rm.final_north_m},
+            {"distance_from_payload_m", landed ? nlohmann::json(apart) : nlohmann::json(nullptr)}};
+      }
+    }
+    s["released"] = released;
+  }
   return s;
 }
 

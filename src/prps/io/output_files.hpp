@@ -41,6 +41,9 @@ std::vector<double> output_column_scales(const std::vector<sim::Column>& columns
 void append_history_csv_row(std::string& out, const double* values,
                             const std::vector<double>& scales);
 
+/// The history file of a released leg that flew on, in the run's folder.
+std::string released_history_file(const std::string& canopy);
+
 /// A staged sequence's stage table (summary.json "stages") and its console form.
 nlohmann::json stage_table(const std::vector<sim::StageRecord>& stages);
 std::string stage_table_text(const std::vector<sim::StageRecord>& stages);

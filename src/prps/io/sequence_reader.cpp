@@ -108,6 +108,22 @@ sim::Action read_action(TableReader& t) {
       break;
   }
   if (a.kind == ActionKind::kExtract) a.by = read_identifier(t, "by");
+  if (a.kind == ActionKind::kRelease) {
+    a.fly_on = t.boolean_or("fly_on", false);
+    if (a.fly_on) {
+      if (t.has("carrier")) a.carrier = read_identifier(t, "carrier");
+      a.end_mass_kg = t.number_or("end_mass_kg", a.end_mass_kg, "kg", Range::positive());
+      if (t.has("carrier") && t.has("end_mass_kg")) {
+        t.fail("end_mass_kg",
+               "a leg that flies on hangs from its carrier or from its end fitting "
+               "of end_mass_kg, not both");
+      }
+    } else {
+      for (const char* key : {"carrier", "end_mass_kg"}) {
+        if (t.has(key)) t.fail(key, "only with fly_on = true");
+      }
+    }
+  }
   if (a.kind == ActionKind::kReefCut || a.kind == ActionKind::kSkip) {
     a.stage = static_cast<int>(t.integer_or("stage", 0, 0, 15));
   }
@@ -238,6 +254,19 @@ void check_sequence(SequenceReading& r, const std::vector<sim::SequenceLeg>& leg
                                       "needs a stages list with a stage k + 1",
                                       a.canopy, inf->stages.size()));
         }
+      }
+    }
+    // A carrier is a part an earlier action of this event jettisoned.
+    std::set<std::string> jettisoned_here;
+    for (std::size_t k = 0; k < ev.actions.size(); ++k) {
+      const sim::Action& a = ev.actions[k];
+      if (a.kind == ActionKind::kJettison) jettisoned_here.insert(a.part);
+      if (a.kind == ActionKind::kRelease && !a.carrier.empty() &&
+          !jettisoned_here.count(a.carrier)) {
+        r.action_tables[e][k].fail(
+            "carrier", fmt::format("no earlier action of this event jettisons a part named "
+                                   "\"{}\"",
+                                   a.carrier));
       }
     }
     // Acting on a canopy after this event has released it.

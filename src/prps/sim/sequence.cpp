@@ -165,6 +165,7 @@ class SequenceRunner {
     }
     opening_load_factors();
     for (const LegRun& leg : legs_) result_.canopy_names.push_back(leg.params.name);
+    fly_released(wall_start);
     result_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     return std::move(result_);
@@ -448,6 +449,7 @@ class SequenceRunner {
         return;
       case ActionKind::kRelease:
         release(leg_named(a.canopy), event);
+        if (a.fly_on) fly_on(leg_named(a.canopy), a, t);
         return;
       case ActionKind::kExtract: {
         LegRun& by = leg_named(a.by);
@@ -465,6 +467,11 @@ class SequenceRunner {
       }
       case ActionKind::kJettison: {
         system::SystemState s = system_state();
+        // What a leg that flies on needs of the part: its CG's motion and offset from the new CG.
+        const double m_new = all_.payload.mass_kg - a.jettison.mass_kg;
+        const Vec3 d = -a.jettison.mass_kg / m_new * a.jettison.r_cg_O1_B1_m;
+        parts_[a.part] = {a.jettison, system::payload_point(s, a.jettison.r_cg_O1_B1_m),
+                          a.jettison.r_cg_O1_B1_m - d};
         system::jettison(a.jettison, all_, s);
         payload_.r_NO1_N_m = s.r_NO1_N_m;
         payload_.v_NO1_N_m_per_s = s.v_NO1_N_m_per_s;
@@ -498,6 +505,90 @@ class SequenceRunner {
       }
     }
   }
+
+  // A released leg as its own system (CLUSTERS.md 4): the same leg on a new payload, its carrier
+  // or its end fitting, with the old payload's attitude and rates, so the leg's relative
+  // coordinates keep every one of its bodies where and as fast as it was.
+  void fly_on(const LegRun& leg, const Action& a, double t) {
+    Flight f;
+    f.canopy = leg.params.name;
+    f.carrier = a.carrier;
+    f.t_release_s = t;
+    f.params = all_;
+    f.params.name_canopies = true;
+    f.params.contact.enabled = f.params.contact.wake_shadowing = false;
+    f.params.aero.wake.reset();  // the carrier's wake is not modelled
+    f.params.payload = {};
+    f.state = payload_;
+    system::LegParams l = leg.params;
+    if (!a.carrier.empty()) {
+      const Part& part = parts_.at(a.carrier);
+      f.params.payload.mass_kg = part.params.mass_kg;
+      f.params.payload.inertia_B1_kg_m2 = part.params.inertia_B1_kg_m2;
+      if (!(part.params.inertia_B1_kg_m2.diagonal().minCoeff() > 0.0)) {
+        // A point part: a sphere of 0.1 m radius keeps the payload's rotation defined.
+        f.params.payload.inertia_B1_kg_m2 = 0.4 * part.params.mass_kg * 0.01 * Mat3::Identity();
+      }
+      f.state.r_NO1_N_m = part.motion.r_N_m;
+      f.state.v_NO1_N_m_per_s = part.motion.v_N_m_per_s;
+      l.r_J1_O1_B1_m -= part.r_cg_from_O1_B1_m;
+    } else {
+      const system::PointMotion j1 = system::payload_point(payload_, l.r_J1_O1_B1_m);
+      f.params.payload.mass_kg = a.end_mass_kg;
+      f.params.payload.inertia_B1_kg_m2 = 0.4 * a.end_mass_kg * 0.01 * Mat3::Identity();
+      f.state.r_NO1_N_m = j1.r_N_m;
+      f.state.v_NO1_N_m_per_s = j1.v_N_m_per_s;
+      l.r_J1_O1_B1_m = Vec3::Zero();
+    }
+    f.params.legs = {l};
+    f.state.legs = {leg.state};
+    flights_.push_back(std::move(f));
+  }
+
+  // Every leg that flies on, from its release to the ground or the end time.
+  void fly_released(const std::chrono::steady_clock::time_point& wall_start) {
+    if (result_.status == RunStatus::kInterrupted) return;
+    for (const Flight& f : flights_) {
+      ReleasedFlight out;
+      out.canopy = f.canopy;
+      out.carrier = f.carrier;
+      out.t_release_s = f.t_release_s;
+      try {
+        const system::PrpsModel model(f.params);
+        StateVector q, u;
+        system::join_state(model.layout(), f.state, q, u);
+        RunSettings run = run_;
+        run.start_time_s = f.t_release_s;
+        run.stop_conditions.clear();
+        run.stall_lowest_m_at_s.reset();
+        if (run_.wall_time_limit_s) {
+          const double used =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+          run.wall_time_limit_s = std::max(0.0, *run_.wall_time_limit_s - used);
+        }
+        ProceedOnly watcher(watcher_);
+        out.run = simulate(model, q, u, integrator_, run, &watcher);
+      } catch (const std::invalid_argument& e) {
+        out.run.status = RunStatus::kSequenceError;
+        out.run.message = fmt::format("the released leg cannot fly: {}", e.what());
+      }
+      result_.released.push_back(std::move(out));
+    }
+  }
+
+  // The caller's watcher for a released leg's flight: its stop requests only (its rows are not
+  // the sequence's table).
+  class ProceedOnly : public RunWatcher {
+   public:
+    explicit ProceedOnly(RunWatcher* w) : w_(w) {}
+    bool proceed(double t_s, double altitude_m, long steps) override {
+      return !w_ || w_->proceed(t_s, altitude_m, steps);
+    }
+    const char* stop_cause() const override { return w_ ? w_->stop_cause() : nullptr; }
+
+   private:
+    RunWatcher* w_;
+  };
 
   void release(LegRun& leg, const std::string& event) {
     if (!leg.attached) {
@@ -599,6 +690,20 @@ class SequenceRunner {
     }
   }
 
+  // A jettisoned part at the instant it left, for a leg that carries it away.
+  struct Part {
+    system::JettisonParams params;
+    system::PointMotion motion;  // its CG
+    Vec3 r_cg_from_O1_B1_m;      // its CG from the payload's new CG, in B1
+  };
+  struct Flight {
+    std::string canopy, carrier;
+    double t_release_s = 0.0;
+    system::PrpsParams params;
+    system::SystemState state;
+  };
+  std::map<std::string, Part> parts_;
+  std::vector<Flight> flights_;
   system::PrpsParams all_;  // every leg, as the jettisons leave the payload
   const SequenceParams& sequence_;
   const IntegratorSettings& integrator_;

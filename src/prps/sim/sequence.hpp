@@ -53,7 +53,13 @@ struct Action {
   std::string canopy;  // deploy, release, extract (the canopy deployed), reef_cut, skip
   std::string by;      // extract: the canopy that pulls it out and leaves
   int stage = 0;       // reef_cut, skip: the stage k whose cutter fires (CLUSTERS.md 3)
-  std::string part;    // jettison: the part's name (outputs)
+  /// release: the leg flies on as its own system to the ground, hanging from `carrier` (a part
+  /// an earlier jettison of the same event dropped: the SRB's drogue and frustum) or, without one,
+  /// from its riser's end fitting of end_mass_kg (a sphere of 0.1 m radius) [P].
+  bool fly_on = false;
+  std::string carrier;
+  double end_mass_kg = 10.0;
+  std::string part;  // jettison: the part's name (outputs)
   system::JettisonParams jettison;
 };
 

@@ -126,6 +126,8 @@ struct StageRecord {
   std::vector<Canopy> canopies;  // attached during the stage, in the layout's order
 };
 
+struct ReleasedFlight;
+
 /// A state of any layout, sized by the model (its names: system::state_names).
 using StateVector = Eigen::VectorXd;
 
@@ -152,6 +154,16 @@ struct RunResult {
   /// A staged sequence: the names of q_final and u_final (the last part's layout; a plain run's
   /// are the history's first columns), and every canopy's name by its events' `leg` index.
   std::vector<std::string> q_final_names, u_final_names, canopy_names;
+  /// A staged sequence's released legs that fly on (`release` with fly_on), each its own run.
+  std::vector<ReleasedFlight> released;
+};
+
+/// A released leg's own flight from its release to the ground (sim/sequence.hpp).
+struct ReleasedFlight {
+  std::string canopy;
+  std::string carrier;  // the jettisoned part it carries, or "" (its end fitting)
+  double t_release_s = 0.0;
+  RunResult run;
 };
 
 /// The trigger quantities of a state of `model` (q, u in its layout) at time t.

@@ -184,17 +184,21 @@ Vec3 jettison(const JettisonParams& part, PrpsParams& params, SystemState& state
   }
   for (LegParams& leg : params.legs) leg.r_J1_O1_B1_m -= d;
   params.confluence.r_J1_O1_B1_m -= d;
-  // The payload's attitude, so the CG offset and its velocity in N.
+  const Vec3 v_part_N = payload_point(state, rj).v_N_m_per_s;
+  const PointMotion new_cg = payload_point(state, d);
+  state.r_NO1_N_m = new_cg.r_N_m;
+  state.v_NO1_N_m_per_s = new_cg.v_N_m_per_s;
+  return v_part_N;
+}
+
+PointMotion payload_point(const SystemState& state, const Vec3& r_B1_m) {
   multibody::EulerJointState s;
   const std::array<double, 3> a{state.payload_angles_rad[0], state.payload_angles_rad[1],
                                 state.payload_angles_rad[2]};
   multibody::evaluate_euler_rotation<OneCanopy::bodies()[0].joint.rotation>(a.data(), s);
   const Mat3& C_N_B1 = s.C_P_C;
-  const Vec3& w = state.w_NB1_B1_rad_per_s;
-  const Vec3 v_part_N = state.v_NO1_N_m_per_s + C_N_B1 * w.cross(rj);
-  state.r_NO1_N_m += C_N_B1 * d;
-  state.v_NO1_N_m_per_s += C_N_B1 * w.cross(d);
-  return v_part_N;
+  return {state.r_NO1_N_m + C_N_B1 * r_B1_m,
+          state.v_NO1_N_m_per_s + C_N_B1 * state.w_NB1_B1_rad_per_s.cross(r_B1_m)};
 }
 
 }  // namespace prps::system

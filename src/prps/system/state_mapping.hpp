@@ -46,6 +46,13 @@ SystemState split_state(const LayoutId& layout, const Eigen::VectorXd& q, const 
 void join_state(const LayoutId& layout, const SystemState& state, Eigen::VectorXd& q,
                 Eigen::VectorXd& u);
 
+/// Position and velocity in N of a point fixed in the payload at r_B1 from its CG.
+struct PointMotion {
+  Vec3 r_N_m = Vec3::Zero();
+  Vec3 v_N_m_per_s = Vec3::Zero();
+};
+PointMotion payload_point(const SystemState& state, const Vec3& r_B1_m);
+
 /// A part of the payload that leaves it (CLUSTERS.md 4: the SRB's frustum, its nozzle extension).
 struct JettisonParams {
   double mass_kg = 0.0;
