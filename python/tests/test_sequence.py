@@ -75,3 +75,39 @@ def test_campaign_over_a_sequence(tmp_path):
     assert all(r[status] == "ground" for r in rows)
     speed = header.index("touchdown_vertical_speed_m_per_s")
     assert all(20.0 < float(r[speed]) < 26.0 for r in rows)
+
+
+def test_bernoulli_failure_over_a_sequence(tmp_path):
+    # A failure mode as a Bernoulli law: with probability p the key takes `value`, the run's
+    # sample column says whether it did (1) or not (0).
+    campaign = tmp_path / "c.toml"
+    campaign.write_text(f"""
+[campaign]
+name = "bernoulli"
+scenario = "{SOURCE_DIR / 'scenarios' / 'orion_like_full_sequence.toml'}"
+runs = 8
+master_seed = 7
+output_interval_s = 1.0
+[[dispersion]]
+path = "canopy.drogue2.inflation.failure"
+law = "bernoulli"
+p = 0.5
+value = "no_inflate"
+""")
+    out = tmp_path / "mc"
+    proc = run_cli("mc", campaign, "-o", out, "--no-plot")
+    assert proc.returncode == 0, proc.stderr
+    lines = (out / "runs.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [line.split(",") for line in lines[1:]]
+    failed = header.index("canopy.drogue2.inflation.failure")
+    drogue_out = {r[failed] for r in rows}
+    assert drogue_out == {"0", "1"}
+    # One drogue out: the capsule reaches the mains faster, so it lands earlier.
+    t_final = header.index("time_of_flight_s")
+    times = {flag: [float(r[t_final]) for r in rows if r[failed] == flag] for flag in drogue_out}
+    assert max(times["1"]) < min(times["0"])
+    # A value the key cannot take is refused before any run, with the scenario reader's message.
+    campaign.write_text(campaign.read_text().replace('"no_inflate"', '"sometimes"'))
+    proc = run_cli("mc", campaign, "-o", tmp_path / "bad", "--no-plot")
+    assert proc.returncode == 2 and "sometimes" in proc.stderr

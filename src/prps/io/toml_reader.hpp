@@ -81,6 +81,10 @@ class TableReader {
   Mat3 inertia(std::string_view key);
 
   bool has(std::string_view key) const;
+  /// The value at `key` as it is, of any type, marked read (nullptr when absent): for a key
+  /// whose type the caller checks elsewhere (a Monte Carlo outcome goes through the scenario
+  /// reader).
+  const toml::node* any_value(std::string_view key) { return get(key); }
   /// A required sub-table.
   TableReader table(std::string_view key);
   /// An optional sub-table; an empty table stands in when absent.

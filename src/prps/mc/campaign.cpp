@@ -28,9 +28,17 @@ bool is_wind_key(const std::string& path) {
 
 // Reads the law's parameters; `t` names the dispersion in messages.
 void read_law(io::TableReader& t, Dispersion& d) {
-  const std::string law =
-      t.choice_or("law", "", {"normal", "uniform", "lognormal", "truncated_normal"});
+  const std::string law = t.choice_or(
+      "law", "", {"normal", "uniform", "lognormal", "truncated_normal", "bernoulli"});
   const io::Range finite = io::Range::any();
+  if (law == "bernoulli") {
+    d.law = Law::kBernoulli;
+    d.p = t.number("p", "", io::Range::closed(0.0, 1.0));
+    if (!t.has("value")) {
+      t.fail("value", "missing required key: the value the key takes with probability p");
+    }
+    return;
+  }
   if (law == "normal" || law == "truncated_normal") {
     d.law = law == "normal" ? Law::kNormal : Law::kTruncatedNormal;
     d.mean = t.number("mean", "", finite);
@@ -44,7 +52,7 @@ void read_law(io::TableReader& t, Dispersion& d) {
   } else {
     t.fail("law",
            "missing required key: one of \"normal\", \"uniform\", \"lognormal\", "
-           "\"truncated_normal\"");
+           "\"truncated_normal\", \"bernoulli\"");
   }
   if (d.law == Law::kUniform || d.law == Law::kTruncatedNormal) {
     d.min = t.number("min", "", finite);
@@ -67,6 +75,8 @@ double law_centre(const Dispersion& d) {
       return 0.5 * (d.min + d.max);
     case Law::kTruncatedNormal:
       return std::clamp(d.mean, d.min, d.max);
+    case Law::kBernoulli:
+      return 1.0;  // the probe applies the outcome
   }
   return d.mean;
 }
@@ -210,8 +220,11 @@ void apply_wind(toml::table& doc, const Campaign& c, const RunSample& s) {
 io::Scenario build_scenario(const Campaign& c, const RunSample& s) {
   toml::table doc = c.scenario_doc;
   for (std::size_t i = 0; i < c.dispersions.size(); ++i) {
-    if (!is_wind_key(c.dispersions[i].path)) {
-      set_scalar(doc, c.dispersions[i], s.values[i], c.scenario_file);
+    const Dispersion& d = c.dispersions[i];
+    if (d.law == Law::kBernoulli) {
+      if (s.values[i] == 1.0) io::apply_edit(doc, d.path, d.outcome, c.scenario_file);
+    } else if (!is_wind_key(d.path)) {
+      set_scalar(doc, d, s.values[i], c.scenario_file);
     }
   }
   apply_wind(doc, c, s);
@@ -227,6 +240,13 @@ Dispersion read_dispersion(const toml::table& t, std::size_t index, Campaign& c)
   d.path = r.string_or("path", "");
   if (d.path.empty()) r.fail("path", "missing required key: a dotted scenario key path");
   read_law(r, d);
+  if (d.law == Law::kBernoulli) {
+    const toml::node* value = r.any_value("value");
+    if (value->is_table() || value->is_array()) {
+      r.fail("value", "expected a single value (a string, number or boolean)");
+    }
+    d.outcome.push_back(*value);
+  }
   const std::string mode = r.choice_or("mode", "absolute", {"absolute", "scale", "offset"});
   d.mode = mode == "scale" ? Mode::kScale : mode == "offset" ? Mode::kOffset : Mode::kAbsolute;
   const std::optional<double> nominal = r.optional_number("nominal", "");
@@ -235,6 +255,29 @@ Dispersion read_dispersion(const toml::table& t, std::size_t index, Campaign& c)
   const std::string context =
       fmt::format("{}: dispersion {} ('{}')",
                   d.line ? fmt::format("{}:{}", c.file, d.line) : c.file, index, d.path);
+  if (d.law == Law::kBernoulli) {
+    if (d.mode != Mode::kAbsolute || nominal || is_wind_key(d.path)) {
+      throw io::ScenarioError(fmt::format(
+          "{}: a bernoulli dispersion sets its scenario key to `value` (no mode, nominal or "
+          "wind key)",
+          context));
+    }
+    // The outcome through the runs' own edit + validation path, before any run: an unknown key
+    // or a value the key cannot take fails here with the scenario reader's message.
+    Campaign probe;
+    probe.file = c.file;
+    probe.scenario_file = c.scenario_file;
+    probe.scenario_doc = c.scenario_doc;
+    probe.dispersions = {d};
+    RunSample s;
+    s.values = {1.0};
+    try {
+      (void)build_scenario(probe, s);
+    } catch (const io::ScenarioError& e) {
+      throw io::ScenarioError(fmt::format("{}: {}", context, e.what()));
+    }
+    return d;
+  }
   bool needs_nominal = false;
   if (d.path == kWindSpeedScalePath) {
     d.nominal = 1.0;
@@ -316,6 +359,8 @@ double Dispersion::value(double u) const {
     case Law::kTruncatedNormal:
       x = sample_truncated_normal(u, mean, sigma, min, max);
       break;
+    case Law::kBernoulli:
+      return u < p ? 1.0 : 0.0;
   }
   switch (mode) {
     case Mode::kAbsolute:

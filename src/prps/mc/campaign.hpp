@@ -10,11 +10,14 @@
 #include <toml++/toml.h>
 
 #include "prps/io/scenario.hpp"
+#include "prps/io/toml_edit.hpp"
 #include "prps/mc/random.hpp"
 
 namespace prps::mc {
 
-enum class Law { kNormal, kUniform, kLognormal, kTruncatedNormal };
+/// kBernoulli: with probability p the key takes `outcome` (any TOML value: a failure mode
+/// "no_inflate", a flag, a number), else it keeps the scenario's value; the sample is 1 or 0.
+enum class Law { kNormal, kUniform, kLognormal, kTruncatedNormal, kBernoulli };
 /// How a sample becomes the key's value: the sample itself, nominal * sample, nominal + sample.
 enum class Mode { kAbsolute, kScale, kOffset };
 
@@ -28,6 +31,8 @@ struct Dispersion {
   Mode mode = Mode::kAbsolute;
   double mean = 0.0, sigma = 0.0;  // normal, truncated_normal; lognormal: mu, sigma of the log
   double min = 0.0, max = 0.0;     // uniform, truncated_normal
+  double p = 0.0;                  // bernoulli: the probability of `outcome`
+  io::ValueHolder outcome;         // bernoulli: the value the key takes then
   double nominal = 0.0;            // the scenario's value (or the campaign's `nominal`)
   bool integer = false;            // the scenario key is an integer: samples are rounded
   int line = 0;                    // line of the dispersion in the campaign file
