@@ -170,7 +170,7 @@ const BadCase kCases[] = {
      "[initial]",
      kUnknownStageKey.c_str(),
      {"bad.toml:36:", "unknown key 'parachute.inflation.stages[0].overshot'", "did you mean",
-      "allowed keys: ratio, start_s, fill_time_s, exponent, overshoot"}},
+      "allowed keys: ratio, start_s, fill_time_s or fill_distance, exponent, overshoot"}},
     {"inflation eq33 key with stages",
      "[initial]",
      kEq33KeyWithStages.c_str(),

@@ -576,3 +576,52 @@ TEST(SequenceErrors, ACarrierIsAPartJettisonedBefore) {
 
 }  // namespace
 }  // namespace prps::sim
+
+namespace prps::sim {
+namespace {
+
+TEST(Sequence, FillDistanceSetsTheFillTimeFromTheSpeedAtTheStageStart) {
+  // orion_like_mains with main1's first stage in the fill-distance form t_f = n D_o / V
+  // (CLUSTERS.md 3): n = 2, D_o = 35.36 m, V the payload's air speed at the stage's start.
+  std::string text = scenario_text("orion_like_mains.toml");
+  const std::string stage = "{ratio = 0.06, fill_time_s = 1.0}";
+  const auto at = text.find(stage);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, stage.size(), "{ratio = 0.06, fill_distance = 2.0}");
+  const io::Scenario sc = io::scenario_from_toml(text, "<fill distance>");
+  ASSERT_TRUE(sc.sequence);
+  const RunResult r = io::simulate_scenario(sc);
+  ASSERT_EQ(r.status, RunStatus::kGround) << r.message;
+  double t_start = -1.0, t_end = -1.0;
+  for (const RunEvent& e : r.events) {
+    if (e.name == "stage0_start_main1") t_start = e.t_s;
+    if (e.name == "stage0_end_main1") t_end = e.t_s;
+  }
+  ASSERT_GT(t_start, 0.0);
+  ASSERT_GT(t_end, t_start);
+  const std::vector<std::size_t> rows = rows_at(r.history, t_start);
+  ASSERT_FALSE(rows.empty());
+  const TimeHistory& h = r.history;
+  const double v = Vec3(column(h, rows.front(), "vx0"), column(h, rows.front(), "vy0"),
+                        column(h, rows.front(), "vz0"))
+                       .norm();  // no wind in this case
+  EXPECT_NEAR(t_end - t_start, 2.0 * 35.36 / v, 1e-9);
+  // The other mains keep their fill time.
+  for (const RunEvent& e : r.events) {
+    if (e.name == "stage0_end_main2") {
+      for (const RunEvent& s : r.events) {
+        if (s.name == "stage0_start_main2") {
+          EXPECT_NEAR(e.t_s - s.t_s, 1.0, 1e-9);
+        }
+      }
+    }
+  }
+  // Exactly one of fill_time_s and fill_distance.
+  std::string both = scenario_text("orion_like_mains.toml");
+  both.replace(both.find(stage), stage.size(),
+               "{ratio = 0.06, fill_time_s = 1.0, fill_distance = 2.0}");
+  EXPECT_THROW(io::scenario_from_toml(both, "<both>"), io::ScenarioError);
+}
+
+}  // namespace
+}  // namespace prps::sim

@@ -181,6 +181,12 @@ void read_canopy(TableReader t, system::ParachuteParams& p) {
   t.finish();
 }
 
+// A schedule whose fill times come from the run (fill_distance): flown as a staged sequence.
+bool needs_staged_run(const models::InflationParams& f) {
+  return std::any_of(f.stages.begin(), f.stages.end(),
+                     [](const models::InflationStageParams& s) { return s.fill_distance; });
+}
+
 // finish() with the table's allowed keys added to an unknown-key message.
 void finish_listing(const TableReader& t, std::string_view allowed) {
   t.finish(fmt::format("; allowed keys: {}", allowed));
@@ -191,22 +197,25 @@ std::vector<models::InflationStageParams> read_stages(std::vector<TableReader>& 
   std::vector<models::InflationStageParams> out;
   for (std::size_t k = 0; k < stages.size(); ++k) {
     TableReader& st = stages[k];
-    // t_f = n D_o / V_k needs the canopy's speed at the stage start, which a schedule fixed
-    // before the run does not have.
-    if (st.has("fill_distance")) {
-      st.fail("fill_distance",
-              "not supported: give fill_time_s (the fill-distance form "
-              "t_f = n D_o / V needs the speed at the stage start)");
-    }
     models::InflationStageParams s;
     s.ratio = st.number("ratio", "", {0.0, 1.0, false, true});
     // The first stage starts at line stretch; each later one at its reef cut.
     s.start_s = k == 0 ? st.number_or("start_s", 0.0, "s", Range::closed(0.0, 0.0))
                        : st.number("start_s", "s", Range::non_negative());
-    s.fill_time_s = st.number("fill_time_s", "s", Range::non_negative());
+    // t_f = n D_o / V_k: the staged run sets it from the speed at the stage's start.
+    if (st.has("fill_distance") == st.has("fill_time_s")) {
+      st.fail(st.has("fill_time_s") ? "fill_distance" : "fill_time_s",
+              "expected one of fill_time_s (s) or fill_distance (n of t_f = n D_o / V, the "
+              "fill time from the speed at the stage's start)");
+    }
+    if (st.has("fill_distance")) {
+      s.fill_distance = st.number("fill_distance", "", {0.0, 100.0, false, true});
+    } else {
+      s.fill_time_s = st.number("fill_time_s", "s", Range::non_negative());
+    }
     s.exponent = st.number_or("exponent", 1.0, "", Range::closed(1.0, 100.0));
     s.overshoot = st.number_or("overshoot", 1.0, "", Range::closed(1.0, 10.0));
-    finish_listing(st, "ratio, start_s, fill_time_s, exponent, overshoot");
+    finish_listing(st, "ratio, start_s, fill_time_s or fill_distance, exponent, overshoot");
     out.push_back(s);
   }
   return out;
@@ -848,10 +857,13 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
                                    key));
       }
     }
-    // Every canopy is a sequence leg, in case a cut makes this a sequence (below).
+    // Every canopy is a sequence leg, in case a cut or a fill distance makes this a sequence.
     std::vector<sim::SequenceLeg> legs;
     read_cluster(root, sc, nullptr, &legs, cuts);
-    if (!cuts.empty()) {
+    const bool fills = std::any_of(legs.begin(), legs.end(), [](const sim::SequenceLeg& l) {
+      return l.params.parachute.inflation && needs_staged_run(*l.params.parachute.inflation);
+    });
+    if (!cuts.empty() || fills) {
       sc.sequence.emplace();
       sc.sequence->legs = std::move(legs);
       sc.params.name_canopies = true;

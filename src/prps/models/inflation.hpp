@@ -37,6 +37,10 @@ struct InflationStageParams {
   double fill_time_s = 0.0;  // t_f,k
   double exponent = 1.0;     // e_k >= 1: ramp shape τ^e_k
   double overshoot = 1.0;    // C_k >= 1: peak C_k·λ_k at the ramp end
+  /// Fill-distance form t_f = n D_o / V_k (CLUSTERS.md 3, CPAS): n, when given; the staged run
+  /// (sim/sequence.cpp) sets fill_time_s from the speed at the stage's start, and fill_time_s is
+  /// 0 until then.
+  std::optional<double> fill_distance = std::nullopt;
 };
 
 /// Failure modes of CLUSTERS.md section 3 (the riser cut is a staging action, section 4).

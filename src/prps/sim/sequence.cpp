@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -64,6 +66,7 @@ struct LegRun {
   bool released = false;
   std::optional<double> line_stretch_s;  // located (or taut at entry)
   bool clock_pending = false;            // a deployed canopy waiting for its line stretch
+  std::vector<bool> fills_set;           // per stage: its fill-distance fill time is set
 };
 
 enum class EventStatus { kWaiting, kArmed, kFired };
@@ -114,6 +117,7 @@ class SequenceRunner {
       // Everything that happens at this instant, then the next part.
       try {
         if (process_instant(t, fired_condition, targets)) break;
+        set_fill_times(t);
       } catch (const std::invalid_argument& e) {
         // An action on a canopy in the wrong state, a jettison the payload cannot give.
         result_.status = RunStatus::kSequenceError;
@@ -130,7 +134,16 @@ class SequenceRunner {
             params.legs.size(), t, system::kMaxCanopies);
         break;
       }
-      const system::PrpsModel model(params);
+      // The models of the new system (a reef cut's schedule is validated here).
+      std::optional<system::PrpsModel> built;
+      try {
+        built.emplace(params);
+      } catch (const std::invalid_argument& e) {
+        result_.status = RunStatus::kSequenceError;
+        result_.message = fmt::format("the system after t = {:.6f} s is invalid: {}", t, e.what());
+        break;
+      }
+      const system::PrpsModel& model = *built;
       StateVector q, u;
       system::join_state(model.layout(), system_state(), q, u);
       targets = stop_targets(model);
@@ -174,8 +187,8 @@ class SequenceRunner {
  private:
   // What a part's stop condition stands for.
   struct StopTarget {
-    enum Kind { kTrigger, kArmed, kClock } kind = kTrigger;
-    std::size_t index = 0;  // the event (kTrigger, kArmed) or leg (kClock)
+    enum Kind { kTrigger, kArmed, kClock, kFill } kind = kTrigger;
+    std::size_t index = 0;  // the event (kTrigger, kArmed) or leg (kClock, kFill)
     StopCondition condition;
   };
 
@@ -347,6 +360,16 @@ class SequenceRunner {
                         [t_fire](const TriggerProbe& p) { return p.t_s - t_fire; }}});
       }
     }
+    // The next fill-distance stage start of each attached canopy whose clock runs.
+    for (std::size_t i = 0; i < legs_.size(); ++i) {
+      const std::optional<double> next = next_fill_start(legs_[i]);
+      if (!next) continue;
+      const double t_start = *next;
+      out.push_back(
+          {StopTarget::kFill, i, {"fill_" + legs_[i].params.name, [t_start](const TriggerProbe& p) {
+                                    return p.t_s - t_start;
+                                  }}});
+    }
     for (std::size_t i = 0; i < legs_.size(); ++i) {
       const LegRun& leg = legs_[i];
       if (!leg.attached || !leg.clock_pending) continue;
@@ -358,6 +381,70 @@ class SequenceRunner {
                       [k, l0](const TriggerProbe& p) { return p.riser_length_m[k] - l0; }}});
     }
     return out;
+  }
+
+  // Fill-distance stages (CLUSTERS.md 3, CPAS): t_f = n D_o / V from the payload's air speed at
+  // the stage's start (the stage table's speed). The absolute stage starts of a canopy whose
+  // clock runs, and the first such stage whose fill time is not set yet.
+  std::optional<std::pair<int, double>> pending_fill(const LegRun& leg) const {
+    const auto& inf = leg.params.parachute.inflation;
+    if (!leg.attached || leg.clock_pending || !inf) return std::nullopt;
+    const models::InflationSchedule schedule(*inf);
+    for (std::size_t k = 0; k < inf->stages.size(); ++k) {
+      const models::InflationStageParams& st = inf->stages[k];
+      if (st.fill_distance && !(k < leg.fills_set.size() && leg.fills_set[k])) {
+        return std::make_pair(static_cast<int>(k), schedule.stages()[k].start_s);
+      }
+    }
+    return std::nullopt;
+  }
+
+  std::optional<double> next_fill_start(const LegRun& leg) const {
+    const auto p = pending_fill(leg);
+    if (!p) return std::nullopt;
+    return p->second;
+  }
+
+  void set_fill_times(double t) {
+    for (LegRun& leg : legs_) {
+      if (leg.fills_set.size() !=
+          (leg.params.parachute.inflation ? leg.params.parachute.inflation->stages.size() : 0)) {
+        leg.fills_set.assign(
+            leg.params.parachute.inflation ? leg.params.parachute.inflation->stages.size() : 0,
+            false);
+      }
+      for (auto p = pending_fill(leg); p && p->second <= t + 1e-12 * std::max(1.0, t);
+           p = pending_fill(leg)) {
+        const auto k = static_cast<std::size_t>(p->first);
+        models::InflationParams& inf = *leg.params.parachute.inflation;
+        models::InflationStageParams& st = inf.stages[k];
+        const double d_o = nominal_diameter(leg.params);
+        if (!(d_o > 0.0) || !(probe_.speed_m_per_s > 0.0)) {
+          throw std::invalid_argument(fmt::format(
+              "canopy '{}' stage {}: the fill distance needs a nominal diameter and a speed > 0",
+              leg.params.name, k));
+        }
+        st.fill_time_s = *st.fill_distance * d_o / probe_.speed_m_per_s;
+        leg.fills_set[k] = true;
+        // A cutter that fires before this stage has filled starts the next stage when it has
+        // (the skipped-stage rule of CLUSTERS.md 3).
+        if (k + 1 < inf.stages.size()) {
+          const double relax =
+              st.overshoot > 1.0 ? inf.overinflation_relax_ratio * st.fill_time_s : 0.0;
+          const double filled = models::InflationSchedule(inf).stages()[k].start_s -
+                                inf.line_stretch_time_s + st.fill_time_s + relax;
+          inf.stages[k + 1].start_s = std::max(inf.stages[k + 1].start_s, filled);
+        }
+      }
+    }
+  }
+
+  // D_o: twice the canopy model's nominal radius, or from the aerodynamic reference area.
+  static double nominal_diameter(const system::LegParams& leg) {
+    if (leg.parachute.canopy) return 2.0 * leg.parachute.canopy->nominal_radius_m;
+    if (leg.parachute.aero)
+      return std::sqrt(4.0 * leg.parachute.aero->ref_area_m2 / std::numbers::pi);
+    return 0.0;
   }
 
   // A deployed canopy's inflation stages start its lag after its located line stretch.
