@@ -348,17 +348,22 @@ TEST(Sequence, SrbFullSequenceLandsAtTheSourcedSpeed) {
   }
 }
 
-// A sequence input error: a ScenarioError whose message holds every fragment.
+// A scenario input error: a ScenarioError whose message holds every fragment.
+void expect_scenario_error(const std::string& text, const std::vector<std::string>& fragments) {
+  try {
+    io::scenario_from_toml(text, "<bad>");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const io::ScenarioError& e) {
+    for (const std::string& f : fragments) EXPECT_THAT(e.what(), HasSubstr(f));
+  }
+}
+
+// The same for `events` added to the three-canopy fixture.
 void expect_error(const std::string& events, const std::vector<std::string>& fragments) {
   ClusterOptions o;
   o.canopies = 3;
   o.extra = events;
-  try {
-    io::scenario_from_toml(cluster_toml(o), "<bad>");
-    ADD_FAILURE() << "accepted: " << events;
-  } catch (const io::ScenarioError& e) {
-    for (const std::string& f : fragments) EXPECT_THAT(e.what(), HasSubstr(f)) << events;
-  }
+  expect_scenario_error(cluster_toml(o), fragments);
 }
 
 TEST(SequenceErrors, UnknownNamesCyclesAndImpossibleActions) {
@@ -407,12 +412,6 @@ TEST(SequenceErrors, TriggersThatCanNeverFireAreWarnings) {
   EXPECT_THAT(sc.warnings[0], HasSubstr("never fires"));
 }
 
-}  // namespace
-}  // namespace prps::sim
-
-namespace prps::sim {
-namespace {
-
 TEST(Sequence, CutFailureReleasesTheLegAfterItsLineStretch) {
   // srb_three_mains with main2's riser cut 5 s after its line stretch (1.48 s): CLUSTERS.md 3.
   std::string text = scenario_text("srb_three_mains.toml");
@@ -440,12 +439,6 @@ TEST(Sequence, CutFailureReleasesTheLegAfterItsLineStretch) {
   EXPECT_THROW(io::scenario_from_toml(one, "<one>"), io::ScenarioError);
 }
 
-}  // namespace
-}  // namespace prps::sim
-
-namespace prps::sim {
-namespace {
-
 TEST(Sequence, AnActionOnACanopyNotYetAttachedEndsTheRunKeepingWhatFlew) {
   ClusterOptions o;
   o.canopies = 3;
@@ -467,12 +460,6 @@ actions = [{ deploy = "main3" }]
   EXPECT_EQ(r.t_final_s, 1.0);
   EXPECT_GT(r.history.rows(), 10u);
 }
-
-}  // namespace
-}  // namespace prps::sim
-
-namespace prps::sim {
-namespace {
 
 TEST(Sequence, OrionLikeFullSequenceAndItsOneDrogueOutVariant) {
   const auto fly = [](const char* file) {
@@ -508,20 +495,8 @@ TEST(SequenceErrors, SkipNeedsAStagesList) {
   std::string text = scenario_text("srb_full_sequence.toml");
   text.insert(text.find("  { extract = \"main3\", by = \"drogue\" },"),
               "  { skip = \"main1\", stage = 0 },\n");
-  try {
-    io::scenario_from_toml(text, "<skip>");
-    ADD_FAILURE() << "accepted";
-  } catch (const io::ScenarioError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("actions[4].stage"));
-    EXPECT_THAT(e.what(), HasSubstr("needs a stages list"));
-  }
+  expect_scenario_error(text, {"actions[4].stage", "needs a stages list"});
 }
-
-}  // namespace
-}  // namespace prps::sim
-
-namespace prps::sim {
-namespace {
 
 TEST(Sequence, AReleasedLegFliesOnFromWhereItWas) {
   // The SRB's drogue carries the frustum away at 1821 m and flies on to the water.
@@ -565,20 +540,8 @@ TEST(Sequence, AReleasedLegFliesOnFromWhereItWas) {
 TEST(SequenceErrors, ACarrierIsAPartJettisonedBefore) {
   std::string text = scenario_text("srb_full_sequence.toml");
   text.replace(text.find("carrier = \"frustum\""), 19, "carrier = \"nose_cap\"");
-  try {
-    io::scenario_from_toml(text, "<carrier>");
-    ADD_FAILURE() << "accepted";
-  } catch (const io::ScenarioError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("actions[1].carrier"));
-    EXPECT_THAT(e.what(), HasSubstr("jettisons a part named \"nose_cap\""));
-  }
+  expect_scenario_error(text, {"actions[1].carrier", "jettisons a part named \"nose_cap\""});
 }
-
-}  // namespace
-}  // namespace prps::sim
-
-namespace prps::sim {
-namespace {
 
 TEST(Sequence, FillDistanceSetsTheFillTimeFromTheSpeedAtTheStageStart) {
   // orion_like_mains with main1's first stage in the fill-distance form t_f = n D_o / V

@@ -74,15 +74,24 @@ std::vector<sim::Condition> read_group(TableReader& t) {
   return group;
 }
 
+// Each action's key in its table: the one list the reader and its messages share.
+constexpr std::pair<const char*, sim::ActionKind> kActionKeys[] = {
+    {"deploy", sim::ActionKind::kDeploy},   {"release", sim::ActionKind::kRelease},
+    {"extract", sim::ActionKind::kExtract}, {"reef_cut", sim::ActionKind::kReefCut},
+    {"skip", sim::ActionKind::kSkip},       {"jettison", sim::ActionKind::kJettison},
+    {"stop", sim::ActionKind::kStop}};
+
+const char* action_key(sim::ActionKind kind) {
+  for (const auto& [key, k] : kActionKeys) {
+    if (k == kind) return key;
+  }
+  return "";
+}
+
 sim::Action read_action(TableReader& t) {
   using sim::ActionKind;
-  static const std::pair<const char*, ActionKind> kinds[] = {
-      {"deploy", ActionKind::kDeploy},   {"release", ActionKind::kRelease},
-      {"extract", ActionKind::kExtract}, {"reef_cut", ActionKind::kReefCut},
-      {"skip", ActionKind::kSkip},       {"jettison", ActionKind::kJettison},
-      {"stop", ActionKind::kStop}};
   std::vector<std::pair<const char*, ActionKind>> given;
-  for (const auto& k : kinds) {
+  for (const auto& k : kActionKeys) {
     if (t.has(k.first)) given.push_back(k);
   }
   if (given.size() != 1) {
@@ -204,11 +213,7 @@ void check_sequence(SequenceReading& r, const std::vector<sim::SequenceLeg>& leg
     for (std::size_t k = 0; k < ev.actions.size(); ++k) {
       const sim::Action& a = ev.actions[k];
       TableReader& t = r.action_tables[e][k];
-      const char* key = a.kind == ActionKind::kDeploy    ? "deploy"
-                        : a.kind == ActionKind::kRelease ? "release"
-                        : a.kind == ActionKind::kExtract ? "extract"
-                        : a.kind == ActionKind::kReefCut ? "reef_cut"
-                                                         : "skip";
+      const char* key = action_key(a.kind);
       if (a.kind == ActionKind::kStop) continue;
       if (a.kind == ActionKind::kJettison) {
         jettisoned_kg += a.jettison.mass_kg;
@@ -277,9 +282,7 @@ void check_sequence(SequenceReading& r, const std::vector<sim::SequenceLeg>& leg
                         a.kind == ActionKind::kSkip;
       if (acts && released_here.count(a.canopy)) {
         r.action_tables[e][k].fail(
-            a.kind == ActionKind::kRelease   ? "release"
-            : a.kind == ActionKind::kReefCut ? "reef_cut"
-                                             : "skip",
+            action_key(a.kind),
             fmt::format("canopy \"{}\" is released by an earlier action of this event", a.canopy));
       }
       if (a.kind == ActionKind::kRelease) released_here.insert(a.canopy);

@@ -114,33 +114,24 @@ class SequenceRunner {
     RunSettings part_run = run_;
     part_run.stop_conditions.clear();
     while (true) {
-      // Everything that happens at this instant, then the next part.
+      // Everything that happens at this instant, then the system of the next part: a state the
+      // sequence cannot fly ends the run here, keeping what it flew.
+      std::optional<system::PrpsModel> built;
       try {
         if (process_instant(t, fired_condition, targets)) break;
         set_fill_times(t);
+        const system::PrpsParams params = current_params();
+        if (params.legs.empty() ||
+            params.legs.size() > static_cast<std::size_t>(system::kMaxCanopies)) {
+          throw std::invalid_argument(fmt::format(
+              "the sequence leaves {} canopies attached; prps flies 1 to {} (a payload without a "
+              "canopy is not modelled): the run ends here",
+              params.legs.size(), system::kMaxCanopies));
+        }
+        built.emplace(params);  // a reef cut's schedule is validated here
       } catch (const std::invalid_argument& e) {
-        // An action on a canopy in the wrong state, a jettison the payload cannot give.
         result_.status = RunStatus::kSequenceError;
         result_.message = fmt::format("at t = {:.6f} s: {}", t, e.what());
-        break;
-      }
-      const system::PrpsParams params = current_params();
-      if (params.legs.empty() ||
-          params.legs.size() > static_cast<std::size_t>(system::kMaxCanopies)) {
-        result_.status = RunStatus::kSequenceError;
-        result_.message = fmt::format(
-            "the sequence leaves {} canopies attached at t = {:.6f} s; prps flies 1 to {} "
-            "(a payload without a canopy is not modelled): the run ends here",
-            params.legs.size(), t, system::kMaxCanopies);
-        break;
-      }
-      // The models of the new system (a reef cut's schedule is validated here).
-      std::optional<system::PrpsModel> built;
-      try {
-        built.emplace(params);
-      } catch (const std::invalid_argument& e) {
-        result_.status = RunStatus::kSequenceError;
-        result_.message = fmt::format("the system after t = {:.6f} s is invalid: {}", t, e.what());
         break;
       }
       const system::PrpsModel& model = *built;
@@ -150,11 +141,7 @@ class SequenceRunner {
       part_run.start_time_s = t;
       part_run.stop_conditions.clear();
       for (const StopTarget& s : targets) part_run.stop_conditions.push_back(s.condition);
-      if (run_.wall_time_limit_s) {
-        const double used =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-        part_run.wall_time_limit_s = std::max(0.0, *run_.wall_time_limit_s - used);
-      }
+      part_run.wall_time_limit_s = remaining_wall_time(wall_start);
       IntegratorSettings part_integrator = integrator_;
       part_integrator.max_steps =
           std::max(1L, integrator_.max_steps - result_.steps - result_.rejected_steps);
@@ -614,7 +601,7 @@ class SequenceRunner {
       f.params.payload.inertia_B1_kg_m2 = part.params.inertia_B1_kg_m2;
       if (!(part.params.inertia_B1_kg_m2.diagonal().minCoeff() > 0.0)) {
         // A point part: a sphere of 0.1 m radius keeps the payload's rotation defined.
-        f.params.payload.inertia_B1_kg_m2 = 0.4 * part.params.mass_kg * 0.01 * Mat3::Identity();
+        f.params.payload.inertia_B1_kg_m2 = small_sphere_inertia(part.params.mass_kg);
       }
       f.state.r_NO1_N_m = part.motion.r_N_m;
       f.state.v_NO1_N_m_per_s = part.motion.v_N_m_per_s;
@@ -622,7 +609,7 @@ class SequenceRunner {
     } else {
       const system::PointMotion j1 = system::payload_point(payload_, l.r_J1_O1_B1_m);
       f.params.payload.mass_kg = a.end_mass_kg;
-      f.params.payload.inertia_B1_kg_m2 = 0.4 * a.end_mass_kg * 0.01 * Mat3::Identity();
+      f.params.payload.inertia_B1_kg_m2 = small_sphere_inertia(a.end_mass_kg);
       f.state.r_NO1_N_m = j1.r_N_m;
       f.state.v_NO1_N_m_per_s = j1.v_N_m_per_s;
       l.r_J1_O1_B1_m = Vec3::Zero();
@@ -630,6 +617,20 @@ class SequenceRunner {
     f.params.legs = {l};
     f.state.legs = {leg.state};
     flights_.push_back(std::move(f));
+  }
+
+  // What is left of the run's wall-clock budget (unset: none).
+  std::optional<double> remaining_wall_time(
+      const std::chrono::steady_clock::time_point& wall_start) const {
+    if (!run_.wall_time_limit_s) return std::nullopt;
+    const double used =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return std::max(0.0, *run_.wall_time_limit_s - used);
+  }
+
+  // A small sphere's inertia (0.1 m radius): a carrier or end fitting whose own is not given.
+  static Mat3 small_sphere_inertia(double mass_kg) {
+    return 0.4 * mass_kg * 0.01 * Mat3::Identity();
   }
 
   // Every leg that flies on, from its release to the ground or the end time.
@@ -648,11 +649,7 @@ class SequenceRunner {
         run.start_time_s = f.t_release_s;
         run.stop_conditions.clear();
         run.stall_lowest_m_at_s.reset();
-        if (run_.wall_time_limit_s) {
-          const double used =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-          run.wall_time_limit_s = std::max(0.0, *run_.wall_time_limit_s - used);
-        }
+        run.wall_time_limit_s = remaining_wall_time(wall_start);
         ProceedOnly watcher(watcher_);
         out.run = simulate(model, q, u, integrator_, run, &watcher);
       } catch (const std::invalid_argument& e) {

@@ -173,7 +173,8 @@ TriggerProbe trigger_probe(const system::PrpsModel& model, double t, const State
 /// The columns a run of `model` records (SI units; io converts angles to degrees).
 std::vector<Column> history_columns(const system::PrpsModel& model);
 
-/// Simulates `model` from (q0, u0) at t = 0; q0 and u0 have the model's layout sizes
+/// Simulates `model` from (q0, u0) at run.start_time_s (0 but for a staged sequence's later
+/// parts) to run.end_time_s; q0 and u0 have the model's layout sizes
 /// (std::invalid_argument otherwise). Never throws for a diverging or singular run: the status
 /// says what happened and the history keeps what was computed up to then. The Newton-Euler
 /// formulation is available for the one-canopy payload form only (std::invalid_argument).
