@@ -159,14 +159,16 @@ int modes_command(const std::string& scenario_file, std::optional<double> t,
   const prps::io::Scenario sc = prps::io::load_scenario(scenario_file);
   print_warnings(sc);
   std::vector<std::string> dropped;
-  const prps::system::PrpsModel model(prps::sim::linearisable_params(sc.params, dropped));
+  // A quaternion system is linearised in its Euler form: the same physics, minimal coordinates.
+  const prps::sim::EulerEquivalent euler = prps::sim::euler_equivalent(sc.params, sc.q0, sc.u0);
+  const prps::system::PrpsModel model(prps::sim::linearisable_params(euler.params, dropped));
   for (const std::string& d : dropped) {
     std::cerr << "note: linearised without " << d
               << " (a relay at zero angle of attack; [aero] zero_alpha_fade_deg keeps it smooth)\n";
   }
   // At the scenario's initial altitude and, by default, after every inflation stage (its end).
   const prps::sim::TrimState trim = prps::sim::settled_descent(
-      model, sc.q0, sc.u0, sc.integrator, sc.run, altitude_m, t.value_or(sc.run.end_time_s));
+      model, euler.q0, euler.u0, sc.integrator, sc.run, altitude_m, t.value_or(sc.run.end_time_s));
   const prps::sim::ModeAnalysis modes = prps::sim::linear_modes(model, trim);
   if (json) {
     std::cout << prps::io::modes_json(model, modes).dump(2) << "\n";

@@ -426,9 +426,47 @@ void check_rigid_start(TableReader& t, const models::RiserParams& riser, double 
 }
 
 // The payload's initial attitude must not start at its Euler singularity.
-void check_payload_attitude(TableReader& t, double psi_pay_rad) {
-  if (std::abs(std::cos(psi_pay_rad)) < system::PrpsModel::kSingularityCos) {
-    t.fail("psi_pay_deg", "the payload yaw must not start at +-90 deg (Euler singularity)");
+void check_payload_attitude(TableReader& t, double psi_pay_rad, system::Attitude attitude) {
+  if (attitude == system::Attitude::kEuler &&
+      std::abs(std::cos(psi_pay_rad)) < system::PrpsModel::kSingularityCos) {
+    t.fail("psi_pay_deg",
+           "the payload yaw must not start at +-90 deg (Euler singularity; [system] attitude = "
+           "\"quaternion\" has none)");
+  }
+}
+
+// [system] attitude: the paper's Euler angles or quaternions (issue 14, docs/model.md).
+system::Attitude read_attitude(TableReader& t) {
+  return t.enum_or(
+      "attitude", system::Attitude::kEuler,
+      {{"euler", system::Attitude::kEuler}, {"quaternion", system::Attitude::kQuaternion}});
+}
+
+// An initial attitude given as a quaternion (w, x, y, z) instead of the angles `angle_keys`:
+// normalised; zero, non-finite or given with the angles, a located error. Empty when not given.
+std::optional<Vec4> read_initial_quaternion(TableReader& t, std::string_view key,
+                                            std::initializer_list<std::string_view> angle_keys) {
+  if (!t.has(key)) return std::nullopt;
+  for (std::string_view angle : angle_keys) {
+    if (t.has(angle)) {
+      t.fail(key, fmt::format("give the initial attitude either as {} or as angles ({} is set)",
+                              key, angle));
+    }
+  }
+  const std::vector<double> v = t.numbers(key, "-", 4, 4);
+  const Vec4 q(v[0], v[1], v[2], v[3]);
+  if (!(q.norm() > 1e-12)) {
+    t.fail(key, "expected a non-zero quaternion [w, x, y, z] (it is normalised)");
+  }
+  return q.normalized();
+}
+
+// The payload's initial quaternion, when [initial] gives one.
+void read_payload_quaternion(TableReader& initial, system::SystemState& s) {
+  if (const auto q = read_initial_quaternion(initial, "quaternion_pay",
+                                             {"theta_pay_deg", "psi_pay_deg", "phi_pay_deg"})) {
+    s.payload_attitude = *q;
+    s.payload_quaternion = true;
   }
 }
 
@@ -511,6 +549,11 @@ namespace {
 void read_one_canopy(TableReader& root, Scenario& sc) {
   using L = system::PaperLayout;
   system::LegParams& leg = sc.params.legs[0];
+  {
+    TableReader t = root.table_or_empty("system");
+    sc.params.attitude = read_attitude(t);
+    t.finish("[system] of the one-canopy form sets only the attitude");
+  }
   read_payload(root.table("payload"), sc.params, true);
   read_riser(root.table("riser"), leg.riser);
   {
@@ -524,7 +567,7 @@ void read_one_canopy(TableReader& root, Scenario& sc) {
   std::vector<InitialEntry> entries;
   for (int i = 0; i < system::kNq; ++i) entries.push_back({i, i, leg.riser.unstretched_length_m});
   read_initial_entries(initial, entries, sc.q0, sc.u0);
-  check_payload_attitude(initial, sc.q0[system::kPsiPay]);
+  check_payload_attitude(initial, sc.q0[system::kPsiPay], sc.params.attitude);
   check_rigid_start(initial, leg.riser, sc.u0[system::kLRiser]);
   if (root.has("deployment")) {
     read_deployment(root.table("deployment"), leg, L::riser_extension(0), sc.q0, sc.u0);
@@ -534,6 +577,19 @@ void read_one_canopy(TableReader& root, Scenario& sc) {
       }
     }
   }
+  // Quaternion attitude, or an attitude given as quaternions: through the layout-free state.
+  system::SystemState start = system::split_state(system::LayoutId{}, sc.q0, sc.u0);
+  read_payload_quaternion(initial, start);
+  if (const auto q = read_initial_quaternion(initial, "quaternion_par",
+                                             {"theta_par_deg", "phi_par_deg", "psi_par_deg"})) {
+    start.legs[0].canopy_form = system::CanopyForm::kQuaternion;
+    for (int a = 0; a < 4; ++a) start.legs[0].canopy_q[a] = (*q)[a];
+    // The rates were read as angle rates; with a quaternion they are omega_rel by axis.
+    start.legs[0].canopy_u = {sc.u0[system::kThetaPar + 1], sc.u0[system::kThetaPar],
+                              sc.u0[system::kThetaPar + 2]};
+  }
+  system::join_state({1, system::AttachmentForm::kPayload, sc.params.attitude}, start, sc.q0,
+                     sc.u0);
   initial.finish();
 }
 
@@ -575,9 +631,10 @@ system::LegState leg_state(const sim::StateVector& q, const sim::StateVector& u)
     s.riser_angles_rad[a] = q[system::kThetaRiser + a];
     s.riser_rates_rad_per_s[a] = u[system::kThetaRiser + a];
   }
+  s.canopy_form = system::CanopyForm::kByAxis;
   for (int a = 0; a < 3; ++a) {
-    s.canopy_angles_rad[a] = q[system::kThetaPar + a];
-    s.canopy_rates_rad_per_s[a] = u[system::kThetaPar + a];
+    s.canopy_q[a] = q[system::kThetaPar + a];
+    s.canopy_u[a] = u[system::kThetaPar + a];
   }
   s.length_m = q[system::kLRiser];
   s.length_rate_m_per_s = u[system::kLRiser];
@@ -601,6 +658,7 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
     p.attachment = t.enum_or("attachment", system::AttachmentForm::kPayload,
                              {{"payload", system::AttachmentForm::kPayload},
                               {"confluence", system::AttachmentForm::kConfluence}});
+    p.attitude = read_attitude(t);
     t.finish();
   }
   const bool confluence = p.attachment == system::AttachmentForm::kConfluence;
@@ -618,10 +676,11 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
       entries.push_back({system::kX0 + i, system::kX0 + i});
     }
     read_initial_entries(initial, entries, q, u);
-    check_payload_attitude(initial, q[system::kPsiPay]);
-    initial.finish();
-    start.payload_angles_rad = q.segment<3>(system::kThetaPay);
+    check_payload_attitude(initial, q[system::kPsiPay], p.attitude);
+    start.payload_attitude.head<3>() = q.segment<3>(system::kThetaPay);
     start.w_NB1_B1_rad_per_s = u.segment<3>(system::kThetaPay);
+    read_payload_quaternion(initial, start);
+    initial.finish();
     start.r_NO1_N_m = q.segment<3>(system::kX0);
     start.v_NO1_N_m_per_s = u.segment<3>(system::kX0);
   }
@@ -678,6 +737,8 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
     for (int a = 0; a < 3; ++a) entries.push_back({system::kThetaPar + a, system::kThetaPar + a});
     read_initial_entries(initial, entries, q, u);
     check_rigid_start(initial, leg.riser, u[system::kLRiser]);
+    const std::optional<Vec4> canopy_quaternion = read_initial_quaternion(
+        initial, "quaternion_par", {"theta_par_deg", "phi_par_deg", "psi_par_deg"});
     if (t.has("deployment")) {
       if (confluence) {
         t.fail("deployment", "deployment from the payload needs the payload attachment form");
@@ -694,6 +755,12 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
     initial.finish();
     t.finish();
     system::LegState entry = leg_state(q, u);
+    if (canopy_quaternion) {
+      entry.canopy_form = system::CanopyForm::kQuaternion;
+      for (int a = 0; a < 4; ++a) entry.canopy_q[a] = (*canopy_quaternion)[a];
+      // The rates were read by axis (Y, X, Z): with a quaternion they are omega_rel's y, x, z.
+      entry.canopy_u = {u[system::kThetaPar + 1], u[system::kThetaPar], u[system::kThetaPar + 2]};
+    }
     if (legs) {
       sim::SequenceLeg s;
       s.params = leg;
@@ -717,7 +784,8 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
                           "expected 1 to {}",
                           p.legs.size(), system::kMaxCanopies));
   }
-  system::join_state({static_cast<int>(p.legs.size()), p.attachment}, start, sc.q0, sc.u0);
+  system::join_state({static_cast<int>(p.legs.size()), p.attachment, p.attitude}, start, sc.q0,
+                     sc.u0);
 }
 
 // Canopy-canopy contact of a cluster (CLUSTERS.md section 2): on by default with two or more
@@ -882,8 +950,9 @@ Scenario scenario_from_table(const toml::table& doc, const std::string& name) {
   for (const auto& [canopy, after_stretch_s] : cuts) add_cut_event(sc, canopy, after_stretch_s);
   // A run that stops at the ground cannot start there or below it (it would fly underground until
   // something else stopped it).
-  const system::LayoutId layout{static_cast<int>(sc.params.legs.size()), sc.params.attachment};
-  const int x0 = system::dispatch_layout(layout, [](auto l) { return decltype(l)::kTranslation; });
+  const system::LayoutId layout{static_cast<int>(sc.params.legs.size()), sc.params.attachment,
+                                sc.params.attitude};
+  const int x0 = system::dispatch_layout(layout, [](auto l) { return decltype(l)::kTranslationQ; });
   if (sc.run.stop_at_ground && !(sc.q0[x0] > 0.0)) {
     root.table("initial").fail(
         "x0_m", fmt::format("expected the payload CG above the ground (x0_m > 0) when "

@@ -5,6 +5,7 @@
 namespace prps {
 
 using Vec3 = Eigen::Vector3d;
+using Vec4 = Eigen::Vector4d;
 using Mat3 = Eigen::Matrix3d;
 template <int Rows, int Cols>
 using Mat = Eigen::Matrix<double, Rows, Cols>;

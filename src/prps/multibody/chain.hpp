@@ -33,6 +33,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "prps/math/quaternion.hpp"
 #include "prps/math/static_for.hpp"
 #include "prps/math/types.hpp"
 #include "prps/multibody/euler_sequence.hpp"
@@ -40,20 +41,33 @@
 namespace prps::multibody {
 
 /// A point fixed in a body, optionally sliding along a body axis with an extension coordinate:
-/// rho_B = offset_B + extension_scale * q[extension_index] * e_(extension_axis).
+/// rho_B = offset_B + extension_scale * q[coordinate()] * e_(extension_axis).
 /// With an extension, rho_B's rate is extension_scale * u[extension_index] * e_(extension_axis).
 struct PointSpec {
-  int extension_index = -1;  // index into q and u of the extension coordinate, -1 for none
+  int extension_index = -1;  // index into u of the extension speed, -1 for none
   Axis extension_axis = Axis::kX;
   double extension_scale = 0.0;
+  int extension_coordinate = -1;  // index into q of the extension, -1: the speed's index
+  /// Where the extension's coordinate sits in q (a layout with quaternions has more coordinates
+  /// than speeds, so the two indices differ past the first quaternion).
+  constexpr int coordinate() const {
+    return extension_coordinate >= 0 ? extension_coordinate : extension_index;
+  }
 };
 
 /// How a body is connected to its parent.
+///
+/// With `quaternion`, the rotation is a unit quaternion (math/quaternion.hpp) in q[angle_index ..
+/// angle_index + 3] instead of Euler angles, and the three rotation speeds are the body's
+/// angular velocity relative to its parent in body components (the free root: w_NB_B, as with
+/// Euler angles; a jointed body: a ball joint, Gamma = identity and no Gammadot term). `rotation`
+/// then only says in which sequence initial angles are given and outputs are shown.
 struct JointSpec {
   enum class Kind { kFree, kEuler };
   Kind kind = Kind::kEuler;
   EulerSequence rotation;  // kFree: attitude sequence N -> body; kEuler: parent -> body
-  int angle_index = 0;     // first Euler angle in q
+  bool quaternion = false;
+  int angle_index = 0;  // first Euler angle (or the quaternion's w) in q
   int rate_index =
       0;  // kFree: first body rate (omega in body frame) in u; kEuler: first angle rate
   int position_index = 0;  // kFree only: position of the CG in N, in q
@@ -141,11 +155,13 @@ struct ChainPlan {
   std::array<int, NU> speed_owner{};  // body whose joint owns each rotation speed, -1 otherwise
 };
 
-/// A topology: n_u speeds, NB bodies, and the plan derived from them (make_chain).
-template <int NU, int NB>
+/// A topology: n_u speeds, NB bodies, n_q coordinates (n_u plus one per quaternion joint), and
+/// the plan derived from them (make_chain).
+template <int NU, int NB, int NQ = NU>
 struct ChainTopology {
   static constexpr int kNu = NU;
   static constexpr int kNb = NB;
+  static constexpr int kNq = NQ;
   std::array<BodySpec, NB> bodies{};
   ChainPlan<NU, NB> plan{};
 };
@@ -155,6 +171,8 @@ template <const auto& Topo>
 inline constexpr int kNuOf = std::remove_cvref_t<decltype(Topo)>::kNu;
 template <const auto& Topo>
 inline constexpr int kNbOf = std::remove_cvref_t<decltype(Topo)>::kNb;
+template <const auto& Topo>
+inline constexpr int kNqOf = std::remove_cvref_t<decltype(Topo)>::kNq;
 /// The kinematics of every body of a topology.
 template <const auto& Topo>
 using KinematicsOf = std::array<BodyKinematics<kNuOf<Topo>>, kNbOf<Topo>>;
@@ -210,13 +228,17 @@ constexpr void sort_columns(typename ChainPlan<NU, NB>::Body& body) {
 /// A topology from its bodies: checks the tree (root first, parents before children, indices in
 /// range, each rotation speed used once) and works out the plan. Throws std::invalid_argument;
 /// in a constant expression an invalid topology does not compile.
-template <int NU, int NB>
-constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodies) {
-  ChainTopology<NU, NB> topo;
+template <int NU, int NB, int NQ = NU>
+constexpr ChainTopology<NU, NB, NQ> make_chain(const std::array<BodySpec, NB>& bodies) {
+  ChainTopology<NU, NB, NQ> topo;
   topo.bodies = bodies;
   ChainPlan<NU, NB>& plan = topo.plan;
   plan.speed_owner.fill(-1);
   const auto in_range = [](int first, int count) { return first >= 0 && first + count <= NU; };
+  const auto in_q = [](int first, int count) { return first >= 0 && first + count <= NQ; };
+  const auto extension_in_range = [&](const PointSpec& spec) {
+    return in_range(spec.extension_index, 1) && in_q(spec.coordinate(), 1);
+  };
   const auto claim_rotation = [&](int k, int first, int count) {
     if (!in_range(first, count)) throw std::invalid_argument("chain: rate indices out of range");
     for (int j = first; j < first + count; ++j) {
@@ -239,8 +261,8 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       if (bodies[k].cg.extension_index >= 0 || joint.rotation.count != 3) {
         throw std::invalid_argument("chain: the root is a rigid body with a 3-angle attitude");
       }
-      if (!in_range(joint.position_index, 3) || !in_range(joint.velocity_index, 3) ||
-          !in_range(joint.angle_index, 3)) {
+      if (!in_q(joint.position_index, 3) || !in_range(joint.velocity_index, 3) ||
+          !in_q(joint.angle_index, joint.quaternion ? 4 : 3)) {
         throw std::invalid_argument("chain: root coordinate indices out of range");
       }
       claim_rotation(k, joint.rate_index, 3);
@@ -252,7 +274,10 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       if (joint.parent < 0 || joint.parent >= k) {
         throw std::invalid_argument("chain: a parent must come before its child");
       }
-      if (!in_range(joint.angle_index, joint.rotation.count)) {
+      if (joint.quaternion && joint.rotation.count != 3) {
+        throw std::invalid_argument("chain: a ball joint turns about three axes");
+      }
+      if (!in_q(joint.angle_index, joint.quaternion ? 4 : joint.rotation.count)) {
         throw std::invalid_argument("chain: angle indices out of range");
       }
       claim_rotation(k, joint.rate_index, joint.rotation.count);
@@ -270,14 +295,14 @@ constexpr ChainTopology<NU, NB> make_chain(const std::array<BodySpec, NB>& bodie
       for (int a = k; a > 0; a = bodies[a].joint.parent) {
         const PointSpec& att = bodies[a].joint.attachment;
         if (att.extension_index < 0) continue;
-        if (!in_range(att.extension_index, 1)) {
+        if (!extension_in_range(att)) {
           throw std::invalid_argument("chain: extension index out of range");
         }
         detail::add_extension<NU, NB>(b, att.extension_index, bodies[a].joint.parent, att);
       }
       const PointSpec& cg = bodies[k].cg;
       if (cg.extension_index >= 0) {
-        if (!in_range(cg.extension_index, 1)) {
+        if (!extension_in_range(cg)) {
           throw std::invalid_argument("chain: extension index out of range");
         }
         detail::add_extension<NU, NB>(b, cg.extension_index, k, cg);
@@ -298,14 +323,14 @@ namespace detail {
 /// r_P = r_O + rho, v_P = v_O + w x rho + rho_dot,
 /// a_r,P = a_r,O + alpha_r x rho + w x (w x rho) + 2 w x rho_dot (the last is the Coriolis term of
 /// the extending riser that Eq. 21 shows and Eq. 22 omits; MODEL.md section 2). Returns rho_N.
-template <PointSpec Spec, int NU>
+template <PointSpec Spec, int NQ, int NU>
 Vec3 carry_point(const BodyKinematics<NU>& body, const Vec3& alpha_r_N, const Vec3& offset_B,
-                 const Vec<NU>& q, const Vec<NU>& u, PointKinematics& out) {
+                 const Vec<NQ>& q, const Vec<NU>& u, PointKinematics& out) {
   const Vec3& w = body.w_NB_N;
   if constexpr (Spec.extension_index >= 0) {
     constexpr int axis = static_cast<int>(Spec.extension_axis);
     Vec3 rho_B = offset_B;
-    rho_B[axis] += Spec.extension_scale * q[Spec.extension_index];
+    rho_B[axis] += Spec.extension_scale * q[Spec.coordinate()];
     Vec3 rho_N = body.C_N_B * rho_B;
     const Vec3 rho_dot_N = (Spec.extension_scale * u[Spec.extension_index]) * body.C_N_B.col(axis);
     const Vec3 w_x_rho = w.cross(rho_N);
@@ -333,7 +358,7 @@ Vec3 carry_point(const BodyKinematics<NU>& body, const Vec3& alpha_r_N, const Ve
 /// parachute's CG depends on the air density where it lies, Eq. 17), which is written back to
 /// `geometry`.
 template <const auto& Topo, class BeforeCg>
-void evaluate_chain(ChainGeometry<kNbOf<Topo>>& geometry, const Vec<kNuOf<Topo>>& q,
+void evaluate_chain(ChainGeometry<kNbOf<Topo>>& geometry, const Vec<kNqOf<Topo>>& q,
                     const Vec<kNuOf<Topo>>& u, KinematicsOf<Topo>& out, BeforeCg&& before_cg) {
   constexpr int NU = kNuOf<Topo>, NB = kNbOf<Topo>;
   using Plan = ChainPlan<NU, NB>;
@@ -347,9 +372,13 @@ void evaluate_chain(ChainGeometry<kNbOf<Topo>>& geometry, const Vec<kNuOf<Topo>>
     constexpr const SpeedColumns<NU>& c = plan.columns;
     BodyKinematics<NU>& b = out[k];
     if constexpr (joint.kind == JointSpec::Kind::kFree) {
-      // Root: attitude from its Euler sequence, body rates and CG velocity are speeds (Eqs. 11a,
-      // 19a); its axes are the columns of C_N_B.
-      evaluate_euler_rotation<joint.rotation>(q.data() + joint.angle_index, b.joint);
+      // Root: attitude from its Euler sequence (or quaternion), body rates and CG velocity are
+      // speeds (Eqs. 11a, 19a); its axes are the columns of C_N_B.
+      if constexpr (joint.quaternion) {
+        b.joint.C_P_C = math::quaternion_rotation(q.data() + joint.angle_index);
+      } else {
+        evaluate_euler_rotation<joint.rotation>(q.data() + joint.angle_index, b.joint);
+      }
       b.C_N_B = b.joint.C_P_C;
       b.w_NB_B = u.template segment<3>(joint.rate_index);
       b.w_NB_N.noalias() = b.C_N_B * b.w_NB_B;
@@ -369,8 +398,17 @@ void evaluate_chain(ChainGeometry<kNbOf<Topo>>& geometry, const Vec<kNuOf<Topo>>
       // Jointed body: angular velocity and remainder acceleration through the joint (Eqs. 11, 14).
       constexpr int p = joint.parent;
       const BodyKinematics<NU>& parent = out[p];
-      evaluate_euler<joint.rotation>(q.data() + joint.angle_index, u.data() + joint.rate_index,
-                                     b.joint);
+      if constexpr (joint.quaternion) {
+        // Ball joint: the speeds are omega_rel in the body frame, so Gamma = 1 and its rate
+        // term vanishes (Eqs. 10, 14 with Phi = identity).
+        b.joint.C_P_C = math::quaternion_rotation(q.data() + joint.angle_index);
+        b.joint.Gamma.setIdentity();
+        b.joint.w_rel_C = u.template segment<3>(joint.rate_index);
+        b.joint.gamma_dot_qdot.setZero();
+      } else {
+        evaluate_euler<joint.rotation>(q.data() + joint.angle_index, u.data() + joint.rate_index,
+                                       b.joint);
+      }
       const Mat3& C_P_B = b.joint.C_P_C;
       b.C_N_B.noalias() = parent.C_N_B * C_P_B;
       const Vec3 w_parent_B = C_P_B.transpose() * parent.w_NB_B;

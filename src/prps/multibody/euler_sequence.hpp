@@ -6,6 +6,7 @@
 // riser's universal Y-Z joint and the parachute's spherical Y-X-Z joint. One generic piece of code
 // gives the rotation matrix, the joint partial matrix Gamma (Eq. 10) and its rate term (Eqs. 14b,
 // 14d), so a new joint type is a new axis list, not new formulas.
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -104,6 +105,21 @@ inline void evaluate_euler(const double* angles, const double* rates, EulerJoint
       out.gamma_dot_qdot += wj[j].cross(wj[i]);
     });
   });
+}
+
+/// The angles of a three-axis (Tait-Bryan) sequence that give C_P_C = R_i(a0) R_j(a1) R_k(a2),
+/// with the middle angle in [-90, 90] deg: sin a1 = e C(i, k), a0 = atan2(-e C(j, k), C(k, k)),
+/// a2 = atan2(-e C(i, j), C(i, i)), e = +1 for a cyclic axis order (Y-Z-X), -1 otherwise
+/// (Y-X-Z). Outputs of quaternion attitude and state conversions between the two forms.
+template <EulerSequence Seq>
+inline Vec3 euler_angles(const Mat3& C) {
+  static_assert(Seq.count == 3, "three axes");
+  constexpr int i = static_cast<int>(Seq.axes[0]), j = static_cast<int>(Seq.axes[1]),
+                k = static_cast<int>(Seq.axes[2]);
+  static_assert(i != j && j != k && i != k, "a Tait-Bryan sequence (three different axes)");
+  constexpr double e = (j == (i + 1) % 3) ? 1.0 : -1.0;
+  const double s1 = std::clamp(e * C(i, k), -1.0, 1.0);
+  return {std::atan2(-e * C(j, k), C(k, k)), std::asin(s1), std::atan2(-e * C(i, j), C(i, i))};
 }
 
 /// evaluate_euler returning the state by value (tests, one-off uses).

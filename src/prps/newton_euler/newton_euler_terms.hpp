@@ -71,6 +71,14 @@ inline JointRates spherical_joint_yzx(double psi, double phi, const Vec3& rates)
   return j;
 }
 
+/// Ball joint riser -> canopy with quaternion attitude (issue 14): the speeds are the relative
+/// angular velocity in the canopy frame, so G = identity and Gdot qdot = 0.
+inline JointRates ball_joint() {
+  JointRates j;
+  j.G.setIdentity();
+  return j;
+}
+
 /// Angular acceleration of a child body through its joint, child frame:
 /// alpha_C = C_C_P alpha_P + G qddot + Gdot qdot + (C_C_P w_P) x (G qdot)
 /// (the relative angular velocity differentiated in N: its rate in C plus w_C x w_rel = w_P x

@@ -14,9 +14,10 @@ using multibody::BodySpec;
 using multibody::JointSpec;
 using multibody::PointSpec;
 
-// The joints whose relations are written out in newton_euler_terms.hpp: the free root, the
-// risers' universal Y-Z and the canopies' spherical Y-X-Z or Y-Z-X. A layout with any other joint
-// would need its own relation, so it does not compile here.
+// The joints whose relations are written out in newton_euler_terms.hpp: the free root (Euler
+// angles or a quaternion), the risers' universal Y-Z and the canopies' spherical Y-X-Z or Y-Z-X
+// or ball joint (quaternion). A layout with any other joint would need its own relation, so it
+// does not compile here.
 constexpr bool is_universal(const JointSpec& j) {
   return j.rotation.count == 2 && j.rotation.axes[0] == Axis::kY && j.rotation.axes[1] == Axis::kZ;
 }
@@ -108,7 +109,8 @@ struct TreeSolve {
       // Angular acceleration through the joint (Eqs. 5-6, 10, 14b, 14d).
       const int r = joint.rate_index, n = joint.rotation.count;
       const detail::JointRates rates =
-          is_universal(joint) ? detail::universal_joint(q[joint.angle_index + 1], u[r], u[r + 1])
+          joint.quaternion      ? detail::ball_joint()
+          : is_universal(joint) ? detail::universal_joint(q[joint.angle_index + 1], u[r], u[r + 1])
           : is_twist_last(joint)
               ? detail::spherical_joint_yzx(q[joint.angle_index + 1], q[joint.angle_index + 2],
                                             u.template segment<3>(r))
@@ -252,25 +254,23 @@ void tree_derivatives(const system::PrpsModel& model, double t, const Vec<L::kNy
   dydt.template tail<L::kNu>() = ws.udot;
 }
 
-// Every cluster layout (cluster_layout.hpp: 1 to kMaxCanopies canopies, both forms); the list
+// Every cluster layout (cluster_layout.hpp: 1 to kMaxCanopies canopies, both forms, both
+// attitudes); the list
 // below is written out, so it must grow with kMaxCanopies.
 static_assert(system::kMaxCanopies == 4, "instantiate the tree Newton-Euler for every layout");
+#define PRPS_TREE_NEWTON_EULER_L(L)                                                       \
+  template void evaluate_tree<L>(const system::PrpsModel&, double, const Vec<L::kNq>&,    \
+                                 const Vec<L::kNu>&, TreeWorkspace<L>&);                  \
+  template void solve_tree_prepared<L>(const system::PrpsModel&, const Vec<L::kNq>&,      \
+                                       const Vec<L::kNu>&, TreeWorkspace<L>&);            \
+  template void tree_derivatives<L>(const system::PrpsModel&, double, const Vec<L::kNy>&, \
+                                    Vec<L::kNy>&, TreeWorkspace<L>&);
 #define PRPS_TREE_NEWTON_EULER(N, FORM)                                                      \
-  template void evaluate_tree<system::ClusterLayout<N, system::AttachmentForm::FORM>>(       \
-      const system::PrpsModel&, double,                                                      \
-      const Vec<system::ClusterLayout<N, system::AttachmentForm::FORM>::kNq>&,               \
-      const Vec<system::ClusterLayout<N, system::AttachmentForm::FORM>::kNu>&,               \
-      TreeWorkspace<system::ClusterLayout<N, system::AttachmentForm::FORM>>&);               \
-  template void solve_tree_prepared<system::ClusterLayout<N, system::AttachmentForm::FORM>>( \
-      const system::PrpsModel&,                                                              \
-      const Vec<system::ClusterLayout<N, system::AttachmentForm::FORM>::kNq>&,               \
-      const Vec<system::ClusterLayout<N, system::AttachmentForm::FORM>::kNu>&,               \
-      TreeWorkspace<system::ClusterLayout<N, system::AttachmentForm::FORM>>&);               \
-  template void tree_derivatives<system::ClusterLayout<N, system::AttachmentForm::FORM>>(    \
-      const system::PrpsModel&, double,                                                      \
-      const Vec<system::ClusterLayout<N, system::AttachmentForm::FORM>::kNy>&,               \
-      Vec<system::ClusterLayout<N, system::AttachmentForm::FORM>::kNy>&,                     \
-      TreeWorkspace<system::ClusterLayout<N, system::AttachmentForm::FORM>>&);
+  using Euler##N##FORM = system::ClusterLayout<N, system::AttachmentForm::FORM>;             \
+  using Quaternion##N##FORM =                                                                \
+      system::ClusterLayout<N, system::AttachmentForm::FORM, system::Attitude::kQuaternion>; \
+  PRPS_TREE_NEWTON_EULER_L(Euler##N##FORM)                                                   \
+  PRPS_TREE_NEWTON_EULER_L(Quaternion##N##FORM)
 PRPS_TREE_NEWTON_EULER(1, kPayload)
 PRPS_TREE_NEWTON_EULER(2, kPayload)
 PRPS_TREE_NEWTON_EULER(3, kPayload)

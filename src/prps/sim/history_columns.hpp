@@ -133,182 +133,242 @@ struct ColumnSpec {
   double (*value)(const RowContext<L>& row, int leg, int axis);
 };
 
+namespace detail {
+
+/// The paper's attitude angles of a quaternion layout's row (issue 14): the payload's Y-Z-X
+/// angles of C_N_B1 (theta, psi, phi: Eq. 4) and each canopy's angles about Y, X, Z in the
+/// Euler layout's sequence of C_B2_B3 (Eq. 6, or Y-Z-X in a cluster), so a quaternion run's
+/// history has the same angle columns as an Euler run's.
+template <class L>
+double payload_angle(const RowContext<L>& r, int index) {
+  return multibody::euler_angles<L::kTopology.bodies[0].joint.rotation>(r.payload().C_N_B)[index];
+}
+template <class L>
+double canopy_angle_by_axis(const RowContext<L>& r, int leg, int axis) {
+  const Mat3 C_B2_B3 = r.riser_body(leg).C_N_B.transpose() * r.canopy_body(leg).C_N_B;
+  return multibody::euler_angles<L::kCanopySequence>(C_B2_B3)[L::canopy_axis_slot(axis)];
+}
+
+}  // namespace detail
+
 /// Every history column after t, q and u, in output order.
 template <class L>
 const std::vector<ColumnSpec<L>>& column_specs() {
   using R = RowContext<L>;
   using S = ColumnScope;
   constexpr int conf = L::kConfluenceBody;
-  static const std::vector<ColumnSpec<L>> specs{
-      // Positions in N of the CGs O1, O2, O3 and the joints J1, J2 (Eq. 15).
-      {"r_NO1", "m", S::kSystemAxis, [](const R& r, int, int a) { return r.payload().cg.r_N[a]; }},
-      {"r_NO2", "m", S::kConfluenceAxis,
-       [](const R& r, int, int a) { return r.ws.kin[conf < 0 ? 0 : conf].cg.r_N[a]; }},
-      {"r_NJ1", "m", S::kConfluenceAxis,
-       [](const R& r, int, int a) { return r.ws.kin[conf < 0 ? 0 : conf].origin.r_N[a]; }},
-      {"r_NO2", "m", S::kCanopyAxis,
-       [](const R& r, int i, int a) { return r.riser_body(i).cg.r_N[a]; }},
-      {"r_NO3", "m", S::kCanopyAxis,
-       [](const R& r, int i, int a) { return r.canopy_body(i).cg.r_N[a]; }},
-      {"r_NJ1", "m", S::kCanopyAxis,
-       [](const R& r, int i, int a) { return r.riser_body(i).origin.r_N[a]; }},
-      {"r_NJ2", "m", S::kCanopyAxis,
-       [](const R& r, int i, int a) { return r.canopy_body(i).origin.r_N[a]; }},
-      {"riser_length", "m", S::kConfluence,
-       [](const R& r, int, int) { return L::kConfluence ? r.y[L::kConfluenceExtension] : 0.0; }},
-      {"riser_tension", "N", S::kConfluence,
-       [](const R& r, int, int) { return r.ws.confluence_tension_N; }},
-      {"riser_length", "m", S::kCanopy,
-       [](const R& r, int i, int) { return r.y[L::riser_extension(i)]; }},
-      {"riser_tension", "N", S::kCanopy,
-       [](const R& r, int i, int) { return r.ws.riser_tension_N[i]; }},
-      {"pitch_pay", "rad", S::kSystem,
-       [](const R& r, int, int) {
-         return system::inertial_pitch_yaw(r.payload().C_N_B).pitch_rad;
-       }},
-      {"yaw_pay", "rad", S::kSystem,
-       [](const R& r, int, int) { return system::inertial_pitch_yaw(r.payload().C_N_B).yaw_rad; }},
-      {"pitch_par", "rad", S::kCanopy,
-       [](const R& r, int i, int) {
-         return system::inertial_pitch_yaw(r.canopy_body(i).C_N_B).pitch_rad;
-       }},
-      {"yaw_par", "rad", S::kCanopy,
-       [](const R& r, int i, int) {
-         return system::inertial_pitch_yaw(r.canopy_body(i).C_N_B).yaw_rad;
-       }},
-      {"energy_kinetic", "J", S::kSystem, [](const R& r, int, int) { return r.energy.kinetic_J; }},
-      {"energy_potential", "J", S::kSystem,
-       [](const R& r, int, int) { return r.energy.gravity_J + r.energy.strain_J; }},
-      // Model inputs and outputs.
-      {"f_inf", "", S::kCanopy, [](const R& r, int i, int) { return r.canopy(i).f_inf; }},
-      {"f_inf_rate", "per_s", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).f_inf_rate_per_s; }},
-      {"aero_force_payload", "N", S::kSystem,
-       [](const R& r, int, int) { return r.ws.inputs.aero_force_payload_N.norm(); }},
-      {"aero_force_parachute", "N", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).aero_force_N.norm(); }},
-      {"alpha_total_payload", "rad", S::kSystem,
-       [](const R& r, int, int) { return r.ws.inputs.aero_payload.alpha_total_rad; }},
-      {"alpha_total_parachute", "rad", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).aero.alpha_total_rad; }},
-      {"dynamic_pressure_payload", "Pa", S::kSystem,
-       [](const R& r, int, int) { return r.ws.inputs.aero_payload.dynamic_pressure_Pa; }},
-      {"dynamic_pressure_parachute", "Pa", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).aero.dynamic_pressure_Pa; }},
-      {"wake_ratio", "", S::kCanopy, [](const R& r, int i, int) { return r.canopy(i).wake_ratio; }},
-      {"Lcm", "m", S::kCanopy,
-       [](const R& r, int i, int) { return r.ws.geometry.cg_offset_B[L::canopy_body(i)].x(); }},
-      {"L1_minus_Lcm", "m", S::kCanopy,
-       [](const R& r, int i, int) {
-         return r.model.leg(i).parachute.reference_distance_m -
-                r.ws.geometry.cg_offset_B[L::canopy_body(i)].x();
-       }},
-      {"Lcm_rate", "m/s", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).cg_distance_rate_m_per_s; }},
-      {"m3A", "kg", S::kCanopy,
-       [](const R& r, int i, int) {
-         return r.model.canopy(i) ? r.canopy(i).canopy.apparent_mass_kg
-                                  : r.model.leg(i).parachute.apparent_mass_kg;
-       }},
-      {"mI", "kg", S::kCanopy,
-       [](const R& r, int i, int) {
-         return r.model.canopy(i) ? r.canopy(i).canopy.included_mass_kg : 0.0;
-       }},
-      {"density_payload", "kg_per_m3", S::kSystem,
-       [](const R& r, int, int) { return r.ws.inputs.density_payload_kg_per_m3; }},
-      {"density_parachute", "kg_per_m3", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).density_kg_per_m3; }},
-      {"wind_east", "m/s", S::kSystem,
-       [](const R& r, int, int) {
-         return east_north(r.ws.inputs.wind_payload_N,
-                           r.model.params().environment.launch_azimuth_rad)[0];
-       }},
-      {"wind_north", "m/s", S::kSystem,
-       [](const R& r, int, int) {
-         return east_north(r.ws.inputs.wind_payload_N,
-                           r.model.params().environment.launch_azimuth_rad)[1];
-       }},
-      {"speed_payload", "m/s", S::kSystem,
-       [](const R& r, int, int) {
-         return r.y.template segment<3>(L::kNq + L::kTranslation).norm();
-       }},
-      {"airspeed_payload", "m/s", S::kSystem,
-       [](const R& r, int, int) {
-         return (r.payload().cg.v_N - r.ws.inputs.wind_payload_N).norm();
-       }},
-      {"speed_parachute", "m/s", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy_body(i).cg.v_N.norm(); }},
-      {"accel_payload_g", "", S::kSystem,
-       [](const R& r, int, int) {
-         const double g = r.model.params().environment.gravity_m_per_s2;
-         return g > 0.0 ? r.ws.udot.template segment<3>(L::kTranslation).norm() / g : 0.0;
-       }},
-      {"swing_payload", "rad", S::kSystem,
-       [](const R& r, int, int) { return swing_angle(r.payload().C_N_B); }},
-      {"swing_parachute", "rad", S::kCanopy,
-       [](const R& r, int i, int) { return swing_angle(r.canopy_body(i).C_N_B); }},
-      {"r_NO1_east", "m", S::kSystem,
-       [](const R& r, int, int) {
-         return east_north(r.payload().cg.r_N, r.model.params().environment.launch_azimuth_rad)[0];
-       }},
-      {"r_NO1_north", "m", S::kSystem,
-       [](const R& r, int, int) {
-         return east_north(r.payload().cg.r_N, r.model.params().environment.launch_azimuth_rad)[1];
-       }},
-      {"r_NO3_east", "m", S::kCanopy,
-       [](const R& r, int i, int) {
-         return east_north(r.canopy_body(i).cg.r_N,
-                           r.model.params().environment.launch_azimuth_rad)[0];
-       }},
-      {"r_NO3_north", "m", S::kCanopy,
-       [](const R& r, int i, int) {
-         return east_north(r.canopy_body(i).cg.r_N,
-                           r.model.params().environment.launch_azimuth_rad)[1];
-       }},
-      // Rate of descent and its standard-sea-level value ROD_SL = V sqrt(rho / 1.225)
-      // (CLUSTERS.md section 5, Ray: CPAS rate of descent), at the payload.
-      {"rate_of_descent", "m/s", S::kSystem,
-       [](const R& r, int, int) { return -r.y[L::kNq + L::kTranslation]; }},
-      {"rate_of_descent_sl", "m/s", S::kSystem,
-       [](const R& r, int, int) {
-         return rate_of_descent_sl(-r.y[L::kNq + L::kTranslation],
-                                   r.ws.inputs.density_payload_kg_per_m3);
-       }},
-      // Cluster quantities (CLUSTERS.md section 5): load share s_i = T_i / sum T, the cluster
-      // load factor k_N = N max s_i, fly-out angles, contact count and smallest gap.
-      {"load_share", "", S::kClusterCanopy,
-       [](const R& r, int i, int) {
-         const double sum = detail::total_leg_tension<L>(r.ws);
-         return sum > 0.0 ? r.ws.riser_tension_N[i] / sum : 0.0;
-       }},
-      {"cluster_load_factor", "", S::kCluster,
-       [](const R& r, int, int) {
-         const double sum = detail::total_leg_tension<L>(r.ws);
-         double largest = 0.0;
-         for (int k = 0; k < L::kCanopies; ++k)
-           largest = std::max(largest, r.ws.riser_tension_N[k]);
-         return sum > 0.0 ? L::kCanopies * largest / sum : 0.0;
-       }},
-      {"flyout", "rad", S::kClusterCanopy,
-       [](const R& r, int i, int) { return detail::flyout_angle<L>(r.model, r.ws, i); }},
-      {"riser_twist", "rad", S::kClusterCanopy,
-       [](const R& r, int i, int) { return detail::riser_twist<L>(r.ws, i); }},
-      {"pendulum", "rad", S::kCluster,
-       [](const R& r, int, int) { return detail::pendulum_angle<L>(r.ws); }},
-      {"shadow_ratio", "", S::kClusterCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).shadow_ratio; }},
-      {"contact_drag_factor", "", S::kClusterCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).contact_drag_factor; }},
-      {"contact_pairs", "", S::kCluster,
-       [](const R& r, int, int) { return static_cast<double>(r.ws.inputs.contact_pairs); }},
-      {"min_contact_gap", "m", S::kCluster,
-       [](const R& r, int, int) { return r.ws.inputs.min_contact_gap_m; }},
-      // Inflated canopy size (the canopy model's r and h; without it, 0).
-      {"canopy_radius", "m", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).canopy.radius_m; }},
-      {"canopy_height", "m", S::kCanopy,
-       [](const R& r, int i, int) { return r.canopy(i).canopy.height_m; }},
-  };
+  // With quaternion attitude the paper's angles come first (detail::payload_angle).
+  static const std::vector<ColumnSpec<L>> angle_specs =
+      L::kQuaternion ? std::vector<ColumnSpec<L>>{{"theta_pay", "rad", S::kSystem,
+                                                   [](const R& r, int, int) {
+                                                     return detail::payload_angle<L>(r, 0);
+                                                   }},
+                                                  {"psi_pay", "rad", S::kSystem,
+                                                   [](const R& r, int, int) {
+                                                     return detail::payload_angle<L>(r, 1);
+                                                   }},
+                                                  {"phi_pay", "rad", S::kSystem,
+                                                   [](const R& r, int, int) {
+                                                     return detail::payload_angle<L>(r, 2);
+                                                   }},
+                                                  {"theta_par", "rad", S::kCanopy,
+                                                   [](const R& r, int i, int) {
+                                                     return detail::canopy_angle_by_axis<L>(r, i,
+                                                                                            0);
+                                                   }},
+                                                  {"phi_par", "rad", S::kCanopy,
+                                                   [](const R& r, int i, int) {
+                                                     return detail::canopy_angle_by_axis<L>(r, i,
+                                                                                            1);
+                                                   }},
+                                                  {"psi_par", "rad", S::kCanopy,
+                                                   [](const R& r, int i, int) {
+                                                     return detail::canopy_angle_by_axis<L>(r, i,
+                                                                                            2);
+                                                   }}}
+                     : std::vector<ColumnSpec<L>>{};
+  static const std::vector<ColumnSpec<L>> specs = [] {
+    std::vector<ColumnSpec<L>> all = angle_specs;
+    const std::vector<ColumnSpec<L>> common{
+        // Positions in N of the CGs O1, O2, O3 and the joints J1, J2 (Eq. 15).
+        {"r_NO1", "m", S::kSystemAxis,
+         [](const R& r, int, int a) { return r.payload().cg.r_N[a]; }},
+        {"r_NO2", "m", S::kConfluenceAxis,
+         [](const R& r, int, int a) { return r.ws.kin[conf < 0 ? 0 : conf].cg.r_N[a]; }},
+        {"r_NJ1", "m", S::kConfluenceAxis,
+         [](const R& r, int, int a) { return r.ws.kin[conf < 0 ? 0 : conf].origin.r_N[a]; }},
+        {"r_NO2", "m", S::kCanopyAxis,
+         [](const R& r, int i, int a) { return r.riser_body(i).cg.r_N[a]; }},
+        {"r_NO3", "m", S::kCanopyAxis,
+         [](const R& r, int i, int a) { return r.canopy_body(i).cg.r_N[a]; }},
+        {"r_NJ1", "m", S::kCanopyAxis,
+         [](const R& r, int i, int a) { return r.riser_body(i).origin.r_N[a]; }},
+        {"r_NJ2", "m", S::kCanopyAxis,
+         [](const R& r, int i, int a) { return r.canopy_body(i).origin.r_N[a]; }},
+        {"riser_length", "m", S::kConfluence,
+         [](const R& r, int, int) { return L::kConfluence ? r.y[L::kConfluenceExtensionQ] : 0.0; }},
+        {"riser_tension", "N", S::kConfluence,
+         [](const R& r, int, int) { return r.ws.confluence_tension_N; }},
+        {"riser_length", "m", S::kCanopy,
+         [](const R& r, int i, int) { return r.y[L::riser_extension_q(i)]; }},
+        {"riser_tension", "N", S::kCanopy,
+         [](const R& r, int i, int) { return r.ws.riser_tension_N[i]; }},
+        {"pitch_pay", "rad", S::kSystem,
+         [](const R& r, int, int) {
+           return system::inertial_pitch_yaw(r.payload().C_N_B).pitch_rad;
+         }},
+        {"yaw_pay", "rad", S::kSystem,
+         [](const R& r, int, int) {
+           return system::inertial_pitch_yaw(r.payload().C_N_B).yaw_rad;
+         }},
+        {"pitch_par", "rad", S::kCanopy,
+         [](const R& r, int i, int) {
+           return system::inertial_pitch_yaw(r.canopy_body(i).C_N_B).pitch_rad;
+         }},
+        {"yaw_par", "rad", S::kCanopy,
+         [](const R& r, int i, int) {
+           return system::inertial_pitch_yaw(r.canopy_body(i).C_N_B).yaw_rad;
+         }},
+        {"energy_kinetic", "J", S::kSystem,
+         [](const R& r, int, int) { return r.energy.kinetic_J; }},
+        {"energy_potential", "J", S::kSystem,
+         [](const R& r, int, int) { return r.energy.gravity_J + r.energy.strain_J; }},
+        // Model inputs and outputs.
+        {"f_inf", "", S::kCanopy, [](const R& r, int i, int) { return r.canopy(i).f_inf; }},
+        {"f_inf_rate", "per_s", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).f_inf_rate_per_s; }},
+        {"aero_force_payload", "N", S::kSystem,
+         [](const R& r, int, int) { return r.ws.inputs.aero_force_payload_N.norm(); }},
+        {"aero_force_parachute", "N", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).aero_force_N.norm(); }},
+        {"alpha_total_payload", "rad", S::kSystem,
+         [](const R& r, int, int) { return r.ws.inputs.aero_payload.alpha_total_rad; }},
+        {"alpha_total_parachute", "rad", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).aero.alpha_total_rad; }},
+        {"dynamic_pressure_payload", "Pa", S::kSystem,
+         [](const R& r, int, int) { return r.ws.inputs.aero_payload.dynamic_pressure_Pa; }},
+        {"dynamic_pressure_parachute", "Pa", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).aero.dynamic_pressure_Pa; }},
+        {"wake_ratio", "", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).wake_ratio; }},
+        {"Lcm", "m", S::kCanopy,
+         [](const R& r, int i, int) { return r.ws.geometry.cg_offset_B[L::canopy_body(i)].x(); }},
+        {"L1_minus_Lcm", "m", S::kCanopy,
+         [](const R& r, int i, int) {
+           return r.model.leg(i).parachute.reference_distance_m -
+                  r.ws.geometry.cg_offset_B[L::canopy_body(i)].x();
+         }},
+        {"Lcm_rate", "m/s", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).cg_distance_rate_m_per_s; }},
+        {"m3A", "kg", S::kCanopy,
+         [](const R& r, int i, int) {
+           return r.model.canopy(i) ? r.canopy(i).canopy.apparent_mass_kg
+                                    : r.model.leg(i).parachute.apparent_mass_kg;
+         }},
+        {"mI", "kg", S::kCanopy,
+         [](const R& r, int i, int) {
+           return r.model.canopy(i) ? r.canopy(i).canopy.included_mass_kg : 0.0;
+         }},
+        {"density_payload", "kg_per_m3", S::kSystem,
+         [](const R& r, int, int) { return r.ws.inputs.density_payload_kg_per_m3; }},
+        {"density_parachute", "kg_per_m3", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).density_kg_per_m3; }},
+        {"wind_east", "m/s", S::kSystem,
+         [](const R& r, int, int) {
+           return east_north(r.ws.inputs.wind_payload_N,
+                             r.model.params().environment.launch_azimuth_rad)[0];
+         }},
+        {"wind_north", "m/s", S::kSystem,
+         [](const R& r, int, int) {
+           return east_north(r.ws.inputs.wind_payload_N,
+                             r.model.params().environment.launch_azimuth_rad)[1];
+         }},
+        {"speed_payload", "m/s", S::kSystem,
+         [](const R& r, int, int) {
+           return r.y.template segment<3>(L::kNq + L::kTranslation).norm();
+         }},
+        {"airspeed_payload", "m/s", S::kSystem,
+         [](const R& r, int, int) {
+           return (r.payload().cg.v_N - r.ws.inputs.wind_payload_N).norm();
+         }},
+        {"speed_parachute", "m/s", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy_body(i).cg.v_N.norm(); }},
+        {"accel_payload_g", "", S::kSystem,
+         [](const R& r, int, int) {
+           const double g = r.model.params().environment.gravity_m_per_s2;
+           return g > 0.0 ? r.ws.udot.template segment<3>(L::kTranslation).norm() / g : 0.0;
+         }},
+        {"swing_payload", "rad", S::kSystem,
+         [](const R& r, int, int) { return swing_angle(r.payload().C_N_B); }},
+        {"swing_parachute", "rad", S::kCanopy,
+         [](const R& r, int i, int) { return swing_angle(r.canopy_body(i).C_N_B); }},
+        {"r_NO1_east", "m", S::kSystem,
+         [](const R& r, int, int) {
+           return east_north(r.payload().cg.r_N,
+                             r.model.params().environment.launch_azimuth_rad)[0];
+         }},
+        {"r_NO1_north", "m", S::kSystem,
+         [](const R& r, int, int) {
+           return east_north(r.payload().cg.r_N,
+                             r.model.params().environment.launch_azimuth_rad)[1];
+         }},
+        {"r_NO3_east", "m", S::kCanopy,
+         [](const R& r, int i, int) {
+           return east_north(r.canopy_body(i).cg.r_N,
+                             r.model.params().environment.launch_azimuth_rad)[0];
+         }},
+        {"r_NO3_north", "m", S::kCanopy,
+         [](const R& r, int i, int) {
+           return east_north(r.canopy_body(i).cg.r_N,
+                             r.model.params().environment.launch_azimuth_rad)[1];
+         }},
+        // Rate of descent and its standard-sea-level value ROD_SL = V sqrt(rho / 1.225)
+        // (CLUSTERS.md section 5, Ray: CPAS rate of descent), at the payload.
+        {"rate_of_descent", "m/s", S::kSystem,
+         [](const R& r, int, int) { return -r.y[L::kNq + L::kTranslation]; }},
+        {"rate_of_descent_sl", "m/s", S::kSystem,
+         [](const R& r, int, int) {
+           return rate_of_descent_sl(-r.y[L::kNq + L::kTranslation],
+                                     r.ws.inputs.density_payload_kg_per_m3);
+         }},
+        // Cluster quantities (CLUSTERS.md section 5): load share s_i = T_i / sum T, the cluster
+        // load factor k_N = N max s_i, fly-out angles, contact count and smallest gap.
+        {"load_share", "", S::kClusterCanopy,
+         [](const R& r, int i, int) {
+           const double sum = detail::total_leg_tension<L>(r.ws);
+           return sum > 0.0 ? r.ws.riser_tension_N[i] / sum : 0.0;
+         }},
+        {"cluster_load_factor", "", S::kCluster,
+         [](const R& r, int, int) {
+           const double sum = detail::total_leg_tension<L>(r.ws);
+           double largest = 0.0;
+           for (int k = 0; k < L::kCanopies; ++k)
+             largest = std::max(largest, r.ws.riser_tension_N[k]);
+           return sum > 0.0 ? L::kCanopies * largest / sum : 0.0;
+         }},
+        {"flyout", "rad", S::kClusterCanopy,
+         [](const R& r, int i, int) { return detail::flyout_angle<L>(r.model, r.ws, i); }},
+        {"riser_twist", "rad", S::kClusterCanopy,
+         [](const R& r, int i, int) { return detail::riser_twist<L>(r.ws, i); }},
+        {"pendulum", "rad", S::kCluster,
+         [](const R& r, int, int) { return detail::pendulum_angle<L>(r.ws); }},
+        {"shadow_ratio", "", S::kClusterCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).shadow_ratio; }},
+        {"contact_drag_factor", "", S::kClusterCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).contact_drag_factor; }},
+        {"contact_pairs", "", S::kCluster,
+         [](const R& r, int, int) { return static_cast<double>(r.ws.inputs.contact_pairs); }},
+        {"min_contact_gap", "m", S::kCluster,
+         [](const R& r, int, int) { return r.ws.inputs.min_contact_gap_m; }},
+        // Inflated canopy size (the canopy model's r and h; without it, 0).
+        {"canopy_radius", "m", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).canopy.radius_m; }},
+        {"canopy_height", "m", S::kCanopy,
+         [](const R& r, int i, int) { return r.canopy(i).canopy.height_m; }},
+    };
+    all.insert(all.end(), common.begin(), common.end());
+    return all;
+  }();
   return specs;
 }
 

@@ -362,15 +362,25 @@ bool step_budget_spent(long attempted, const IntegratorSettings& s, double t,
 }
 
 // Calls on_step after an accepted step the run goes on from; when it returns false (a bool
-// on_step), the run ends there with kObserverStop and the observer's final call at (t, y).
+// on_step), the run ends there with kObserverStop and the observer's final call at (t, y). An
+// on_step that takes (t, y, dydt) by reference may project the state (unit quaternions) and
+// must keep dydt the derivative at the projected y (the step's last evaluation, reused).
+template <int N, class OnStep>
+decltype(auto) call_on_step(OnStep& on_step, double t, Vec<N>& y, Vec<N>& dydt) {
+  if constexpr (std::is_invocable_v<OnStep&, double, Vec<N>&, Vec<N>&>) {
+    return on_step(t, y, dydt);
+  } else {
+    return on_step(t, static_cast<const Vec<N>&>(y));
+  }
+}
 template <int N, class OnStep, class Monitor>
-bool step_accepted(OnStep& on_step, Monitor& monitor, double t, const Vec<N>& y,
+bool step_accepted(OnStep& on_step, Monitor& monitor, double t, Vec<N>& y, Vec<N>& dydt,
                    IntegrationResult<N>& result) {
-  if constexpr (std::is_void_v<decltype(on_step(t, y))>) {
-    on_step(t, y);
+  if constexpr (std::is_void_v<decltype(call_on_step<N>(on_step, t, y, dydt))>) {
+    call_on_step<N>(on_step, t, y, dydt);
     return true;
   } else {
-    if (static_cast<bool>(on_step(t, y))) return true;
+    if (static_cast<bool>(call_on_step<N>(on_step, t, y, dydt))) return true;
     result.reason = StopReason::kObserverStop;
     result.message = "stopped after the step to t = " + format_time(t) + " s";
     result.t = t;
@@ -415,7 +425,7 @@ void run_rk4(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettings&
       hermite_interpolate(y, k1, y_new, k_new, h, (tq - t) / h, out);
     };
     const bool stop = monitor.after_step(t, t_new, y_new, interp) ||
-                      !step_accepted(on_step, monitor, t_new, y_new, result);
+                      !step_accepted(on_step, monitor, t_new, y_new, k_new, result);
     t = t_new;
     y = y_new;
     k1 = k_new;
@@ -483,7 +493,7 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
         ws.dense.eval((tq - t) / h, out);
       };
       const bool stop = monitor.after_step(t, t_new, ws.y_new, interp) ||
-                        !step_accepted(on_step, monitor, t_new, ws.y_new, result);
+                        !step_accepted(on_step, monitor, t_new, ws.y_new, ws.k7, result);
       const double factor = controller.factor(err);
       t = t_new;
       y = ws.y_new;
@@ -521,6 +531,8 @@ void run_dopri5(Rhs& f, double t, Vec<N> y, double t_end, const IntegratorSettin
 ///    evaluation was exactly rhs(t, y): both methods end a step with the derivative at the new
 ///    point (RK4's Hermite slope, DP45's FSAL stage), so per-step quantities cost no extra
 ///    evaluation. Returning false ends the run there with kObserverStop (the observer sees t).
+///    An on_step(double t, Vec<N>& y, Vec<N>& dydt) may project the state after the step (the
+///    run goes on from the projected y) and then keeps dydt its derivative there.
 /// Throws std::invalid_argument on invalid settings; never allocates per step.
 template <int N, class Rhs, class Observer, class OnStep>
 IntegrationResult<N> integrate(Rhs&& rhs, double t0, const Vec<N>& y0, double t_end,

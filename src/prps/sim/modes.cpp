@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include "prps/system/state_mapping.hpp"
 #include "prps/system/state_names.hpp"
 
 namespace prps::sim {
@@ -51,9 +52,22 @@ VectorXd central_difference(F& f, const VectorXd& y, int j) {
   return (f(yp) - f(ym)) / (2.0 * h);
 }
 
+// The analysis perturbs every coordinate independently, which the unit norm of a quaternion
+// forbids: a quaternion system is linearised in its Euler form (euler_equivalent), the same
+// physical system in minimal coordinates.
+template <class L>
+void refuse_quaternions() {
+  if constexpr (L::kQuaternion) {
+    throw std::invalid_argument(
+        "the mode analysis linearises in Euler coordinates: convert a quaternion system with "
+        "euler_equivalent first");
+  }
+}
+
 template <class L>
 TrimState trim_with(const system::PrpsModel& model, const StateVector& q_guess,
                     const StateVector& u_guess, double t_s) {
+  refuse_quaternions<L>();
   constexpr int NQ = L::kNq, NU = L::kNu, T = L::kTranslation;
   Rhs<L> f(model, t_s);
   // Unknowns: every coordinate but the positions, and the CG velocity (NU of them for the NU
@@ -122,6 +136,7 @@ TrimState trim_with(const system::PrpsModel& model, const StateVector& q_guess,
 
 template <class L>
 ModeAnalysis modes_with(const system::PrpsModel& model, const TrimState& trim) {
+  refuse_quaternions<L>();
   constexpr int NQ = L::kNq, NU = L::kNu, T = L::kTranslation;
   Rhs<L> f(model, trim.t_s);
   VectorXd y(NQ + NU);
@@ -217,9 +232,21 @@ TrimState settled_descent(const system::PrpsModel& model, const StateVector& q0,
   StateVector q = settled ? r.q_final : q0;
   const StateVector& u = settled ? r.u_final : u0;
   const int x0 =
-      system::dispatch_layout(model.layout(), [](auto l) { return decltype(l)::kTranslation; });
+      system::dispatch_layout(model.layout(), [](auto l) { return decltype(l)::kTranslationQ; });
   q[x0] = altitude_m.value_or(q0[x0]);
   return steady_descent(model, q, u, t_s);
+}
+
+EulerEquivalent euler_equivalent(const system::PrpsParams& params, const StateVector& q0,
+                                 const StateVector& u0) {
+  EulerEquivalent e;
+  e.params = params;
+  e.params.attitude = system::Attitude::kEuler;
+  const system::LayoutId from{static_cast<int>(params.legs.size()), params.attachment,
+                              params.attitude};
+  const system::LayoutId to{from.canopies, from.form, system::Attitude::kEuler};
+  system::join_state(to, system::split_state(from, q0, u0), e.q0, e.u0);
+  return e;
 }
 
 ModeAnalysis linear_modes(const system::PrpsModel& model, const TrimState& trim) {

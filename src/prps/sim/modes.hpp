@@ -66,4 +66,13 @@ struct ModeAnalysis {
 /// The modes of the equations of motion linearised at `trim` (central differences).
 ModeAnalysis linear_modes(const system::PrpsModel& model, const TrimState& trim);
 
+/// The same system in Euler attitude with its state converted (the mode analysis perturbs each
+/// coordinate, which a quaternion's unit norm forbids; the Euler form is minimal).
+struct EulerEquivalent {
+  system::PrpsParams params;
+  StateVector q0, u0;
+};
+EulerEquivalent euler_equivalent(const system::PrpsParams& params, const StateVector& q0,
+                                 const StateVector& u0);
+
 }  // namespace prps::sim

@@ -145,7 +145,7 @@ void accumulate_metrics(const system::PrpsModel& model, double t, const Vec<L::k
   if (any_canopy_limited) ++m.alpha_limited_rows[1];
   ++m.rows;
   m.final_velocity_N = y.template segment<3>(L::kNq + L::kTranslation);
-  m.final_position_N = y.template segment<3>(L::kTranslation);
+  m.final_position_N = y.template segment<3>(L::kTranslationQ);
   m.final_rate_of_descent_sl_m_per_s =
       rate_of_descent_sl(-m.final_velocity_N.x(), ws.inputs.density_payload_kg_per_m3);
   const auto en = east_north(m.final_position_N, model.params().environment.launch_azimuth_rad);
@@ -187,7 +187,7 @@ std::vector<Event<L::kNy>> model_events(const system::PrpsModel& model, const Ve
   std::vector<Event<L::kNy>> events;
   for (int i = 0; i < L::kCanopies; ++i) {
     const std::string suffix = system::canopy_suffix(model, i);
-    const int ext = L::riser_extension(i);
+    const int ext = L::riser_extension_q(i);
     const double l0 = model.leg(i).riser.unstretched_length_m;
     if (y0[ext] < l0) {
       events.push_back({std::string(to_string(EventKind::kLineStretch)) + suffix,

@@ -170,13 +170,13 @@ template <class L>
 TriggerProbe probe_of(const system::PrpsModel& model, double t, const Vec<L::kNy>& y) {
   TriggerProbe p;
   p.t_s = t;
-  p.altitude_m = y[L::kTranslation];
+  p.altitude_m = y[L::kTranslationQ];
   const Vec3 v_air_N =
       y.template segment<3>(L::kNq + L::kTranslation) - model.wind().velocity_N(p.altitude_m);
   p.speed_m_per_s = v_air_N.norm();
   p.dynamic_pressure_Pa =
       0.5 * model.density(p.altitude_m).density_kg_per_m3 * v_air_N.squaredNorm();
-  for (int i = 0; i < L::kCanopies; ++i) p.riser_length_m[i] = y[L::riser_extension(i)];
+  for (int i = 0; i < L::kCanopies; ++i) p.riser_length_m[i] = y[L::riser_extension_q(i)];
   return p;
 }
 
@@ -330,7 +330,15 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   // Why the observer or on_step stopped the run (kObserverStop), and the message to report.
   RunStatus stop_status = RunStatus::kCompleted;
   std::string stop_message;
-  auto observer = [&](double t, const Y& y) {
+  Y y_unit;  // an output state with unit quaternions (the dense output's are not exactly unit)
+  auto observer = [&](double t, const Y& y_in) {
+    const Y* y_out = &y_in;
+    if constexpr (L::kQuaternion) {
+      y_unit = y_in;
+      L::normalize_quaternions(y_unit);
+      y_out = &y_unit;
+    }
+    const Y& y = *y_out;
     const system::WorkspaceOf<L>& ws_output = outputs.output(model, t, y);
     if (run.record_history) {
       const system::Energy e = outputs.energy(model, y);
@@ -360,7 +368,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
                       [t_sep](double t, const Y&) { return t - t_sep; }, +1, true,
                       EventKind::kSeparation});
   }
-  constexpr int x0 = L::kTranslation;
+  constexpr int x0 = L::kTranslationQ;
   for (std::size_t k = 0; k < run.stop_conditions.size(); ++k) {
     const StopCondition& c = run.stop_conditions[k];
     events.push_back({c.name,
@@ -373,17 +381,20 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   }
   // The payload's Y-Z-X Euler angles are singular at psi_pay = +-90 deg (Eq. 4): an adaptive step
   // can jump over any pointwise check, but not over a located sign change of |cos psi| - eps.
+  // Quaternion attitude (issue 14) has no such band.
   constexpr int psi_pay = L::kPayloadRotation + 1;
-  events.push_back(
-      {to_string(EventKind::kPayloadSingularity),
-       [](double, const Y& y) { return std::abs(std::cos(y[psi_pay])) - kSingularityCos; }, -1,
-       true, EventKind::kPayloadSingularity});
-  for (int i = 0; i < L::kCanopies; ++i) {
-    const int middle = L::canopy_rotation(i) + 1;  // phi_par (Y-X-Z) or psi_par (Y-Z-X)
+  if constexpr (!L::kQuaternion) {
     events.push_back(
-        {std::string(to_string(EventKind::kCanopySingularity)) + system::canopy_suffix(model, i),
-         [middle](double, const Y& y) { return std::abs(std::cos(y[middle])) - kSingularityCos; },
-         -1, true, EventKind::kCanopySingularity, i});
+        {to_string(EventKind::kPayloadSingularity),
+         [](double, const Y& y) { return std::abs(std::cos(y[psi_pay])) - kSingularityCos; }, -1,
+         true, EventKind::kPayloadSingularity});
+    for (int i = 0; i < L::kCanopies; ++i) {
+      const int middle = L::canopy_rotation(i) + 1;  // phi_par (Y-X-Z) or psi_par (Y-Z-X)
+      events.push_back(
+          {std::string(to_string(EventKind::kCanopySingularity)) + system::canopy_suffix(model, i),
+           [middle](double, const Y& y) { return std::abs(std::cos(y[middle])) - kSingularityCos; },
+           -1, true, EventKind::kCanopySingularity, i});
+    }
   }
 
   auto keep_last_output = [&] {
@@ -397,8 +408,11 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
   StallRule stall(run, y0[x0]);
   long accepted = 0;
   try {
-    // Peaks at every accepted step, from the stage evaluation the integrator made there.
-    auto on_step = [&](double t, const Y& y) {
+    // Peaks at every accepted step, from the stage evaluation the integrator made there. The
+    // quaternions are renormalised after each accepted step (their derivative with them,
+    // cluster_layout.hpp), so their norm cannot drift over a long run.
+    auto on_step = [&](double t, Y& y, Y& dydt) {
+      L::normalize_quaternions(y, &dydt);
       accumulate_peaks<L>(model, t, stages.last(), result.metrics);
       ++accepted;
       if (!stall.accept(t, y[x0], accepted)) {
@@ -431,7 +445,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
     // q at each canopy's line stretch: the located event of a riser that pays out, else the
     // schedule's line-stretch time of a riser taut from the start (t = 0, or its stage event).
     for (int i = 0; i < L::kCanopies && !result.metrics.canopies.empty(); ++i) {
-      const bool pays_out = y0[L::riser_extension(i)] < model.leg(i).riser.unstretched_length_m;
+      const bool pays_out = y0[L::riser_extension_q(i)] < model.leg(i).riser.unstretched_length_m;
       const double t_ls =
           model.inflation(i) ? model.inflation(i)->boundaries().line_stretch_s : 0.0;
       if (!pays_out && t_ls <= run.start_time_s) {

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "prps/math/quaternion.hpp"
 #include "prps/math/static_for.hpp"
 #include "prps/system/prps_model.hpp"
 
@@ -69,13 +70,13 @@ struct EquationsImpl {
     payload.mass_kg = p.payload.mass_kg;
     payload.inertia_B = p.payload.inertia_B1_kg_m2;
     if constexpr (L::kConfluence) {
-      riser_inertia(p.confluence.riser, q[L::kConfluenceExtension], u[L::kConfluenceExtension],
+      riser_inertia(p.confluence.riser, q[L::kConfluenceExtensionQ], u[L::kConfluenceExtension],
                     ws.inertia[L::kConfluenceBody]);
     }
     for (int i = 0; i < NC; ++i) {
       const LegParams& leg = p.legs[i];
-      const int ext = L::riser_extension(i);
-      riser_inertia(leg.riser, q[ext], u[ext], ws.inertia[L::riser_body(i)]);
+      riser_inertia(leg.riser, q[L::riser_extension_q(i)], u[L::riser_extension(i)],
+                    ws.inertia[L::riser_body(i)]);
       multibody::BodyInertia& canopy = ws.inertia[L::canopy_body(i)];
       if (!model.canopy(i)) {
         canopy.mass_kg = leg.parachute.mass_kg + leg.parachute.apparent_mass_kg;  // Eq. 34a
@@ -258,12 +259,14 @@ struct EquationsImpl {
     const PrpsParams& p = model.params();
     if constexpr (L::kConfluence) {
       const int ext = L::kConfluenceExtension;
-      ws.confluence_tension_N = models::riser_tension_N(p.confluence.riser, q[ext], u[ext]);
+      ws.confluence_tension_N =
+          models::riser_tension_N(p.confluence.riser, q[L::kConfluenceExtensionQ], u[ext]);
       ws.direct_force[ext] = -ws.confluence_tension_N;
     }
     for (int i = 0; i < NC; ++i) {
       const int ext = L::riser_extension(i);
-      const double tension = models::riser_tension_N(p.legs[i].riser, q[ext], u[ext]);
+      const double tension =
+          models::riser_tension_N(p.legs[i].riser, q[L::riser_extension_q(i)], u[ext]);
       ws.riser_tension_N[i] = tension;
       if constexpr (L::kConfluence) {
         ws.direct_force[ext] = -tension;
@@ -342,9 +345,8 @@ struct EquationsImpl {
       CanopyInputs& in = ws.inputs.canopies[i];
       in.transfer_mass_rate_kg_per_s = 0.0;
       if (!leg.deployment.enabled) continue;
-      const int ext = L::riser_extension(i);
-      const double l_dot = u[ext];
-      if (!(q[ext] < leg.riser.unstretched_length_m && l_dot > 0.0)) continue;
+      const double l_dot = u[L::riser_extension(i)];
+      if (!(q[L::riser_extension_q(i)] < leg.riser.unstretched_length_m && l_dot > 0.0)) continue;
       const double mdot = leg.deployment.mass_per_length_kg_per_m * l_dot;
       in.transfer_mass_rate_kg_per_s = mdot;
       const Kin& riser = ws.kin[L::riser_body(i)];
@@ -394,8 +396,27 @@ struct EquationsImpl {
 
   // Kinematic differential equations qdot = N(q) u (MODEL.md section 1). The payload's Euler
   // rates invert its joint partial matrix; the joint angles and positions are driven by their
-  // speeds.
+  // speeds. With quaternion attitude (issue 14) every quaternion turns at 1/2 q (x) (0, omega)
+  // (math/quaternion.hpp), never singular, and every other coordinate is driven by its speed.
   static void kinematic_equations(double t, const Q& q, const U& u, Ws& ws) {
+    if constexpr (L::kQuaternion) {
+      math::static_for<0, NU>([&](auto sc) {
+        constexpr int s = decltype(sc)::value;
+        if constexpr (!L::is_quaternion_speed(s)) ws.qdot[L::q_of(s)] = u[s];
+      });
+      const auto turn = [&](int speed) {
+        const int c = L::q_of(speed);
+        math::quaternion_rate(q.data() + c, u.template segment<3>(speed), ws.qdot.data() + c);
+      };
+      turn(L::kPayloadRotation);
+      for (int i = 0; i < NC; ++i) turn(L::canopy_rotation(i));
+    } else {
+      euler_kinematic_equations(t, q, u, ws);
+    }
+  }
+
+  // The Euler form: the payload's Y-Z-X rates from its body rates (Eq. 11a inverted).
+  static void euler_kinematic_equations(double t, const Q& q, const U& u, Ws& ws) {
     constexpr int r = L::kPayloadRotation;
     // Sines and cosines of the payload's Euler angles, from the chain (Y, Z, X order).
     const multibody::EulerJointState& attitude = ws.kin[L::kPayloadBody].joint;
@@ -404,7 +425,7 @@ struct EquationsImpl {
       throw DynamicsError(fmt::format(
           "payload attitude singularity at t = {:.6f} s: psi_pay = {:.6f} deg is at +-90 deg, "
           "where the Y-Z-X Euler angles of the payload (Eq. 4) are undefined",
-          t, q[r + 1] * kRadToDeg));
+          t, q[L::q_of(r) + 1] * kRadToDeg));
     }
     const double s_phi = attitude.sin_angle[2], c_phi = attitude.cos_angle[2];
     const double pitch_rate_body = u[r + 1] * c_phi - u[r + 2] * s_phi;

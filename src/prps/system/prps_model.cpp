@@ -21,7 +21,7 @@ LayoutId layout_of(const PrpsParams& p) {
     throw std::invalid_argument(
         fmt::format("a system has 1 to {} canopies, not {}", kMaxCanopies, n));
   }
-  return {n, p.attachment};
+  return {n, p.attachment, p.attitude};
 }
 
 }  // namespace

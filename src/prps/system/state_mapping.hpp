@@ -3,46 +3,58 @@
 // it across a change of topology: legs that join or leave, a payload that drops mass. Each leg's
 // coordinates and speeds are relative to its parent (the payload or the confluence riser), so a
 // retained leg keeps its values unchanged and its bodies keep their positions and velocities.
-// The one exception is the canopy joint's Euler sequence, which depends on the canopy count
-// (Y-X-Z for one canopy, Y-Z-X in a cluster, cluster_layout.hpp): a leg that crosses between the
-// two has its angles and rates converted to the same relative attitude and angular velocity.
+// The exceptions are the attitude coordinates where the two layouts hold them differently: the
+// canopy joint's Euler sequence, which depends on the canopy count (Y-X-Z for one canopy, Y-Z-X
+// in a cluster, cluster_layout.hpp), and quaternion attitude (issue 14): a rotation that crosses
+// between two forms is converted to the same attitude and angular velocity; within one form the
+// values are copied unchanged.
 #include <array>
-#include <optional>
 #include <vector>
 
+#include "prps/math/quaternion.hpp"
 #include "prps/math/types.hpp"
 #include "prps/system/prps_model.hpp"
 
 namespace prps::system {
 
+/// How a canopy joint's rotation is held in a LegState: Euler angles in one of the two sequences
+/// (cluster_layout.hpp), a quaternion, or angles by axis (Y, X, Z) as a scenario gives them, read
+/// in whatever Euler sequence the layout it joins uses.
+enum class CanopyForm { kByAxis, kEulerYXZ, kEulerYZX, kQuaternion };
+
 /// One leg's coordinates and speeds (its riser's universal joint, extension and canopy joint).
 struct LegState {
   std::array<double, 2> riser_angles_rad{}, riser_rates_rad_per_s{};  // Y then Z (Eq. 5)
-  /// In the order of the canopy joint's sequence: Y-X-Z (theta, phi, psi) or Y-Z-X.
-  std::array<double, 3> canopy_angles_rad{}, canopy_rates_rad_per_s{};
-  /// The sequence the canopy angles are in (true: Y-Z-X); unset: the angles (and rates) are by
-  /// axis, about Y, X and Z, as a scenario gives them, taken in whatever sequence the layout uses.
-  std::optional<bool> canopy_twist_last;
+  CanopyForm canopy_form = CanopyForm::kByAxis;
+  /// Euler: the three angles in the form's order and their rates; quaternion: (w, x, y, z) of
+  /// C_R_B3 and the canopy's angular velocity relative to its riser in canopy components.
+  std::array<double, 4> canopy_q{};
+  std::array<double, 3> canopy_u{};
   double length_m = 0.0, length_rate_m_per_s = 0.0;
 };
 
 /// The payload's coordinates and speeds and those of the optional confluence riser.
 struct SystemState {
-  Vec3 payload_angles_rad = Vec3::Zero();                // Y-Z-X (Eq. 4)
-  Vec3 w_NB1_B1_rad_per_s = Vec3::Zero();                // body rates
+  /// Y-Z-X angles (Eq. 4) in the first three entries, or with payload_quaternion the unit
+  /// quaternion (w, x, y, z) of C_N_B1.
+  Vec4 payload_attitude = Vec4::Zero();
+  bool payload_quaternion = false;
+  Vec3 w_NB1_B1_rad_per_s = Vec3::Zero();                // body rates (both forms)
   Vec3 r_NO1_N_m = Vec3::Zero();                         // CG position
   Vec3 v_NO1_N_m_per_s = Vec3::Zero();                   // CG velocity
   std::array<double, 3> confluence_q{}, confluence_u{};  // riser Y, Z and L (confluence form)
   std::vector<LegState> legs;                            // in the model's leg order
 };
 
+/// C_N_B1 of a state.
+Mat3 payload_rotation(const SystemState& state);
+
 /// The state (q, u) of a system of `layout` taken apart.
 SystemState split_state(const LayoutId& layout, const Eigen::VectorXd& q, const Eigen::VectorXd& u);
 
 /// The state of a system of `layout` from the parts: `state.legs` in the system's leg order, each
-/// canopy's angles converted to the layout's joint sequence where they are in the other one (a
-/// leg without a sequence has its canopy angles by axis, Y, X, Z: they go where the layout puts
-/// those axes).
+/// rotation converted to the layout's form where it is in another one (a leg with its canopy
+/// angles by axis, Y, X, Z, has them read in the layout's Euler sequence).
 void join_state(const LayoutId& layout, const SystemState& state, Eigen::VectorXd& q,
                 Eigen::VectorXd& u);
 

@@ -14,7 +14,8 @@ namespace prps::system {
 struct StateNames {
   std::vector<std::string> q, u;              // in state order
   std::vector<std::string> q_units, u_units;  // SI: rad, rad/s, m, m/s
-  std::vector<bool> is_angle;                 // coordinate i (and speed i) is an angle (rate)
+  std::vector<bool> is_angle;  // coordinate i is an angle (of an Euler layout, its speed
+                               // i too: the same index drives it)
 };
 
 /// "" for the one-canopy payload form, "_<name>" otherwise.

@@ -108,6 +108,9 @@ struct PrpsParams {
   /// The legs, one per canopy (1 to kMaxCanopies), in the order of the state layout.
   std::vector<LegParams> legs = std::vector<LegParams>(1);
   AttachmentForm attachment = AttachmentForm::kPayload;
+  /// Euler angles (the paper's Eqs. 4-6) or quaternions for the payload's attitude and the
+  /// canopy joints (issue 14, cluster_layout.hpp).
+  Attitude attitude = Attitude::kEuler;
   ConfluenceParams confluence;  // confluence form only
   EnvironmentParams environment;
   AeroOptions aero;
