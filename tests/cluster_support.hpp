@@ -23,7 +23,8 @@ struct ClusterOptions {
   double riser_mass_kg = 14.594;
   bool contact = false;  // canopy contact, spheres of contact_radius_m times f_inf
   double contact_radius_m = 14.04;
-  std::string extra;  // appended TOML
+  std::string extra;               // appended TOML
+  std::string attitude = "euler";  // [system] attitude (issue 14)
 };
 
 /// The fixtures' main riser of the confluence form (50 kg, 10 m, 2e6 N/m), attached on the
@@ -62,6 +63,7 @@ extent_max_m = [25.0, 1.9, 1.9]
 {}
 [system]
 attachment = "{}"
+attitude = "{}"
 [initial]
 theta_pay_deg = {}
 psi_pay_deg = {}
@@ -87,9 +89,9 @@ stop_at_ground = false
       o.vacuum ? ""
                : "[payload.aero]\ncoefficients = \"table3\"\nreference_area_m2 = "
                  "10.801\nreference_length_m = 3.7084\nzero_alpha_fade_deg = 2.0",
-      o.confluence ? "confluence" : "payload", o.symmetric ? 0.0 : 20.0, o.symmetric ? 0.0 : 5.0,
-      o.symmetric ? 0.0 : 10.0, o.symmetric ? 0.0 : 2.0, o.symmetric ? 0.0 : 2.0,
-      o.symmetric ? 0.0 : -1.0, o.symmetric ? 0.0 : 1.5, o.end_time_s);
+      o.confluence ? "confluence" : "payload", o.attitude, o.symmetric ? 0.0 : 20.0,
+      o.symmetric ? 0.0 : 5.0, o.symmetric ? 0.0 : 10.0, o.symmetric ? 0.0 : 2.0,
+      o.symmetric ? 0.0 : 2.0, o.symmetric ? 0.0 : -1.0, o.symmetric ? 0.0 : 1.5, o.end_time_s);
   const double damping = o.damping ? 1.3e5 : 0.0;
   if (o.confluence) {
     s += confluence_riser_toml(25.0, damping, "linear_two_way") +

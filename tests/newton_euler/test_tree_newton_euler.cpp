@@ -22,6 +22,7 @@
 #include "prps/newton_euler/tree_newton_euler.hpp"
 #include "prps/sim/integrator.hpp"
 #include "prps/system/prps_model.hpp"
+#include "prps/system/state_mapping.hpp"
 #include "test_support.hpp"
 
 namespace prps::newton_euler {
@@ -96,9 +97,32 @@ struct RandomStateResult {
   int deploying_states = 0;
 };
 
+// A random state of layout L from an Euler scenario: drawn in the Euler layout of the same
+// system, then converted (same attitudes and angular velocities) for a quaternion layout.
+template <class L>
+void random_state_in(std::mt19937& rng, const io::Scenario& sc, double& t, Vec<L::kNq>& q,
+                     Vec<L::kNu>& u) {
+  if constexpr (!L::kQuaternion) {
+    random_state<L>(rng, sc, t, q, u);
+  } else {
+    using E = ClusterLayout<L::kCanopies, L::kForm>;
+    Vec<E::kNq> qe;
+    Vec<E::kNu> ue;
+    random_state<E>(rng, sc, t, qe, ue);
+    const system::LayoutId euler{L::kCanopies, L::kForm};
+    const system::LayoutId quaternion{L::kCanopies, L::kForm, system::Attitude::kQuaternion};
+    Eigen::VectorXd qq, uq;
+    system::join_state(quaternion, system::split_state(euler, qe, ue), qq, uq);
+    q = qq;
+    u = uq;
+  }
+}
+
 template <class L>
 RandomStateResult compare_at_random_states(const io::Scenario& sc, unsigned seed, int n) {
-  const system::PrpsModel model(sc.params);
+  system::PrpsParams params = sc.params;
+  params.attitude = L::kAttitude;
+  const system::PrpsModel model(params);
   system::WorkspaceOf<L> kane;
   TreeWorkspace<L> ne;
   std::mt19937 rng(seed);
@@ -107,7 +131,7 @@ RandomStateResult compare_at_random_states(const io::Scenario& sc, unsigned seed
     double t = 0.0;
     Vec<L::kNq> q;
     Vec<L::kNu> u;
-    random_state<L>(rng, sc, t, q, u);
+    random_state_in<L>(rng, sc, t, q, u);
     system::evaluate<L>(model, t, q, u, kane);
     evaluate_tree<L>(model, t, q, u, ne);
     const double d = relative_difference(ne.udot, kane.udot);
@@ -138,6 +162,22 @@ TEST(TreeNewtonEuler, MatchesKaneAtRandomStatesInBothForms) {
   EXPECT_GT(payload.contact_states, 0);
   EXPECT_GT(payload.deploying_states, 0);
   EXPECT_GT(confluence.contact_states, 0);
+  EXPECT_LT(payload.worst, 1e-10);
+  EXPECT_LT(confluence.worst, 1e-10);
+}
+
+// Quaternion attitude (issue 14): the payload's free joint and every canopy's ball joint carry
+// quaternions; the Newton-Euler side writes the ball joint's relations out itself (G = 1).
+TEST(TreeNewtonEuler, MatchesKaneWithQuaternionJoints) {
+  using PayloadQ = ClusterLayout<3, AttachmentForm::kPayload, system::Attitude::kQuaternion>;
+  using ConfluenceQ = ClusterLayout<3, AttachmentForm::kConfluence, system::Attitude::kQuaternion>;
+  const io::Scenario payload_sc = io::scenario_from_toml(three_mains_toml(), "<three mains>");
+  const RandomStateResult payload = compare_at_random_states<PayloadQ>(payload_sc, 21u, 30);
+  const RandomStateResult confluence =
+      compare_at_random_states<ConfluenceQ>(three_mains_confluence(), 22u, 30);
+  RecordProperty("max_rel_udot_diff_payload", fmt::format("{:.3e}", payload.worst));
+  RecordProperty("max_rel_udot_diff_confluence", fmt::format("{:.3e}", confluence.worst));
+  EXPECT_GT(payload.contact_states, 0);
   EXPECT_LT(payload.worst, 1e-10);
   EXPECT_LT(confluence.worst, 1e-10);
 }
