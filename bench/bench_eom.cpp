@@ -5,6 +5,7 @@
 #include "prps/io/scenario.hpp"
 #include "prps/sim/rk4.hpp"
 #include "prps/system/prps_model.hpp"
+#include "prps/system/state_mapping.hpp"
 
 namespace {
 
@@ -14,32 +15,54 @@ io::Scenario vacuum_check() {
   return io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/vacuum_check.toml");
 }
 
+// A scenario's system and initial state in the attitude form A (issue 14: quaternion attitude
+// costs <= 10 % over Euler per evaluation).
+template <class L>
+struct SystemIn {
+  system::PrpsParams params;
+  Vec<L::kNy> y;
+};
+template <class L>
+SystemIn<L> system_in(const io::Scenario& sc) {
+  SystemIn<L> out;
+  out.params = sc.params;
+  out.params.attitude = L::kAttitude;
+  const system::LayoutId from = system::PrpsModel(sc.params).layout();
+  Eigen::VectorXd q, u;
+  system::join_state(system::PrpsModel(out.params).layout(),
+                     system::split_state(from, sc.q0, sc.u0), q, u);
+  out.y << q, u;
+  return out;
+}
+
+template <system::Attitude A>
 void BM_EomEvaluation(benchmark::State& state) {
-  const io::Scenario sc = vacuum_check();
-  const system::PrpsModel model(sc.params);
-  system::Workspace ws;
-  system::YVec y, dydt;
-  y << sc.q0, sc.u0;
+  using L = system::ClusterLayout<1, system::AttachmentForm::kPayload, A>;
+  const SystemIn<L> s = system_in<L>(vacuum_check());
+  const system::PrpsModel model(s.params);
+  system::WorkspaceOf<L> ws;
+  Vec<L::kNy> y = s.y, dydt;
   for (auto _ : state) {
     benchmark::DoNotOptimize(y.data());
-    system::derivatives(model, 0.0, y, dydt, ws);
+    system::derivatives<L>(model, 0.0, y, dydt, ws);
     benchmark::DoNotOptimize(dydt.data());
   }
 }
-BENCHMARK(BM_EomEvaluation);
+BENCHMARK(BM_EomEvaluation<system::Attitude::kEuler>)->Name("BM_EomEvaluation");
+BENCHMARK(BM_EomEvaluation<system::Attitude::kQuaternion>)->Name("BM_EomEvaluationQuaternion");
 
 // One evaluation of the three-canopy cluster in the payload form (24 DoF; issue 12 target:
 // <= 3x BM_EomEvaluation), at the SRB three-mains case's state during the reefed stage.
+template <system::Attitude A>
 void BM_EomEvaluationCluster3(benchmark::State& state) {
-  using L = system::ClusterLayout<3, system::AttachmentForm::kPayload>;
-  const io::Scenario sc =
-      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_three_mains.toml");
-  const system::PrpsModel model(sc.params);
+  using L = system::ClusterLayout<3, system::AttachmentForm::kPayload, A>;
+  const SystemIn<L> s = system_in<L>(
+      io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_three_mains.toml"));
+  const system::PrpsModel model(s.params);
   system::WorkspaceOf<L> ws;
-  Vec<L::kNy> y, dydt;
-  y << sc.q0, sc.u0;
+  Vec<L::kNy> y = s.y, dydt;
   // Risers stretched and canopies reefed (t = 3 s): every model is active.
-  for (int i = 0; i < 3; ++i) y[L::riser_extension(i)] = 20.3;
+  for (int i = 0; i < 3; ++i) y[L::riser_extension_q(i)] = 20.3;
   for (int i = 0; i < 3; ++i) y[L::kNq + L::riser_extension(i)] = 0.0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(y.data());
@@ -47,7 +70,9 @@ void BM_EomEvaluationCluster3(benchmark::State& state) {
     benchmark::DoNotOptimize(dydt.data());
   }
 }
-BENCHMARK(BM_EomEvaluationCluster3);
+BENCHMARK(BM_EomEvaluationCluster3<system::Attitude::kEuler>)->Name("BM_EomEvaluationCluster3");
+BENCHMARK(BM_EomEvaluationCluster3<system::Attitude::kQuaternion>)
+    ->Name("BM_EomEvaluationCluster3Quaternion");
 
 void BM_Rk4Step(benchmark::State& state) {
   const io::Scenario sc = vacuum_check();

@@ -20,6 +20,11 @@ def state_for(sc):
         return Q, U
     paper_q = dict(zip(prps.Q_NAMES, Q))
     paper_u = dict(zip(prps.U_NAMES, U))
+    # Quaternion attitude (issue 14): a unit quaternion for each joint, and the canopy's relative
+    # angular velocity in its frame.
+    quaternion = np.array([0.9, 0.2, -0.3, 0.25]) / np.linalg.norm([0.9, 0.2, -0.3, 0.25])
+    paper_q.update({part: quaternion[i] for i, part in enumerate(["qw", "qx", "qy", "qz"])})
+    paper_u.update({"wx_rel": 0.05, "wy_rel": -0.03, "wz_rel": 0.1})
     def value(name, paper):
         for base in paper:
             if name == base or name.startswith(base + "_"):
@@ -62,9 +67,10 @@ def test_eom_matches_cli(name, tmp_path):
     python = prps.eom(sc, q, u, t=0.7)
     n = len(sc.u_names)
     for key in ("q", "u", "qdot", "udot"):
+        # q and u have their own lengths (quaternion attitude: one more coordinate per joint).
         names = sc.q_names if key in ("q", "qdot") else sc.u_names
-        assert python[key].shape == (n,)
-        assert list(python[key]) == [cli[key][n] for n in names], key
+        assert python[key].shape == (len(names),)
+        assert list(python[key]) == [cli[key][name] for name in names], key
     assert python["mass_matrix"].shape == (n, n)
     rest = {k: v for k, v in cli.items() if k not in ("q", "u", "qdot", "udot")}
     assert_same({k: python[k] for k in rest}, rest)

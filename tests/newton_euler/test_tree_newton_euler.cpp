@@ -48,8 +48,12 @@ std::string read_text(const std::string& path) {
 
 // The SRB on three mains (scenarios/srb_three_mains.toml): reefed inflation with the canopy mass
 // model (apparent mass and its rates), aerodynamics with the wake, wind, contact, deployment.
+// Read in Euler attitude: the random states are drawn in the Euler layout (random_state_in
+// converts them for a quaternion one).
 std::string three_mains_toml() {
-  return read_text(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_three_mains.toml");
+  return std::regex_replace(
+      read_text(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_three_mains.toml"),
+      std::regex("attitude = \"quaternion\""), "attitude = \"euler\"");
 }
 
 // The same canopies in the confluence form: the legs from the end of a 10 m main riser, without

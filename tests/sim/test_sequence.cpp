@@ -525,9 +525,12 @@ TEST(Sequence, AReleasedLegFliesOnFromWhereItWas) {
         "r_NJ1_drogue_N_x", "r_NJ1_drogue_N_y", "r_NJ2_drogue_N_z"}) {
     EXPECT_NEAR(column(own, 0, c), column(main, before, c), 1e-9 * 2000.0) << c;
   }
-  for (const char* c : {"theta_riser_drogue", "psi_riser_drogue", "theta_par_drogue",
-                        "phi_par_drogue", "L_riser_drogue", "theta_riser_dot_drogue",
-                        "phi_par_dot_drogue", "L_riser_dot_drogue", "p_pay", "q_pay", "r_pay"}) {
+  // The leg's own coordinates and speeds (quaternion attitude: its canopy quaternion and
+  // relative angular velocity) are copied, so they are equal to the bit.
+  for (const char* c :
+       {"theta_riser_drogue", "psi_riser_drogue", "qw_par_drogue", "qx_par_drogue", "qy_par_drogue",
+        "qz_par_drogue", "L_riser_drogue", "theta_riser_dot_drogue", "wx_rel_par_drogue",
+        "wz_rel_par_drogue", "L_riser_dot_drogue", "p_pay", "q_pay", "r_pay"}) {
     EXPECT_EQ(column(own, 0, c), column(main, before, c)) << c;
   }
   // Its carrier is the frustum: 1800 kg; without fly_on nothing is flown.

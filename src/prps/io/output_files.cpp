@@ -302,7 +302,9 @@ nlohmann::json run_summary(const Scenario& scenario, const sim::RunResult& resul
       {"canopies", n},
       {"sequence", sequence},
       {"attachment",
-       scenario.params.attachment == system::AttachmentForm::kPayload ? "payload" : "confluence"}};
+       scenario.params.attachment == system::AttachmentForm::kPayload ? "payload" : "confluence"},
+      {"attitude",
+       scenario.params.attitude == system::Attitude::kQuaternion ? "quaternion" : "euler"}};
   nlohmann::json canopies = nlohmann::json::array();
   for (std::size_t k = 0; k < n && k < m.canopies.size(); ++k) {
     const sim::CanopyMetrics& c = m.canopies[k];

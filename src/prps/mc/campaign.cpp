@@ -28,8 +28,8 @@ bool is_wind_key(const std::string& path) {
 
 // Reads the law's parameters; `t` names the dispersion in messages.
 void read_law(io::TableReader& t, Dispersion& d) {
-  const std::string law = t.choice_or(
-      "law", "", {"normal", "uniform", "lognormal", "truncated_normal", "bernoulli"});
+  const std::string law =
+      t.choice_or("law", "", {"normal", "uniform", "lognormal", "truncated_normal", "bernoulli"});
   const io::Range finite = io::Range::any();
   if (law == "bernoulli") {
     d.law = Law::kBernoulli;
@@ -404,6 +404,10 @@ Campaign campaign_from_toml(std::string_view text, const std::string& name,
   c.origin_longitude_deg =
       r.optional_number("origin_longitude_deg", "deg", io::Range::closed(-180, 180));
   c.output_interval_s = r.optional_number("output_interval_s", "s", io::Range::positive());
+  // Every run's attitude form (issue 14), in place of the scenario's: a campaign's tails reach
+  // the attitudes where the paper's Euler angles fail.
+  const std::string attitude =
+      r.has("attitude") ? r.choice_or("attitude", "euler", {"euler", "quaternion"}) : "";
   if (c.origin_latitude_deg.has_value() != c.origin_longitude_deg.has_value()) {
     r.fail(c.origin_latitude_deg ? "origin_longitude_deg" : "origin_latitude_deg",
            "origin_latitude_deg and origin_longitude_deg go together");
@@ -413,6 +417,11 @@ Campaign campaign_from_toml(std::string_view text, const std::string& name,
   const std::filesystem::path base(base_dir);
   c.scenario_file = (base / scenario).lexically_normal().string();
   c.scenario_doc = io::parse_toml_file(c.scenario_file);
+  if (!attitude.empty()) {
+    io::ValueHolder holder;
+    holder.push_back(attitude);
+    io::apply_edit(c.scenario_doc, "system.attitude", holder, c.scenario_file);
+  }
   // The nominal scenario must be valid on its own, so a campaign error is never a scenario one.
   (void)io::scenario_from_table(c.scenario_doc, c.scenario_file);
 
