@@ -551,7 +551,9 @@ RunResult simulate(const system::PrpsModel& model, const StateVector& q0, const 
         return simulate_with<L, NewtonEulerEom>(model, q0, u0, integrator, run, watcher);
       } else {
         throw std::invalid_argument(
-            "the Newton-Euler formulation covers the one-canopy system in the payload form only");
+            "the Newton-Euler formulation runs the paper's system only (one canopy, payload form, "
+            "[system] attitude = \"euler\"); clusters and quaternion attitude are checked "
+            "against the tree Newton-Euler in the tests (docs/validation.md)");
       }
     }
     return simulate_with<L, KaneEom<L>>(model, q0, u0, integrator, run, watcher);
