@@ -155,13 +155,19 @@ RandomStateResult compare_at_random_states(const io::Scenario& sc, unsigned seed
 
 // Both forms with every load: the tolerance is on the norm of the difference relative to the
 // norm of Kane's udot (rad/s^2 and m/s^2 together, as the chain test).
-TEST(TreeNewtonEuler, MatchesKaneAtRandomStatesInBothForms) {
+template <system::Attitude A>
+void expect_match_in_both_forms(unsigned seed, int states) {
   const io::Scenario payload_sc = io::scenario_from_toml(three_mains_toml(), "<three mains>");
-  const RandomStateResult payload = compare_at_random_states<Payload3>(payload_sc, 11u, 40);
+  const RandomStateResult payload =
+      compare_at_random_states<ClusterLayout<3, AttachmentForm::kPayload, A>>(payload_sc, seed,
+                                                                              states);
   const RandomStateResult confluence =
-      compare_at_random_states<Confluence3>(three_mains_confluence(), 12u, 40);
-  RecordProperty("max_rel_udot_diff_payload", fmt::format("{:.3e}", payload.worst));
-  RecordProperty("max_rel_udot_diff_confluence", fmt::format("{:.3e}", confluence.worst));
+      compare_at_random_states<ClusterLayout<3, AttachmentForm::kConfluence, A>>(
+          three_mains_confluence(), seed + 1, states);
+  ::testing::Test::RecordProperty("max_rel_udot_diff_payload",
+                                  fmt::format("{:.3e}", payload.worst));
+  ::testing::Test::RecordProperty("max_rel_udot_diff_confluence",
+                                  fmt::format("{:.3e}", confluence.worst));
   // The states must exercise the loads that are only in clusters or only in one form.
   EXPECT_GT(payload.contact_states, 0);
   EXPECT_GT(payload.deploying_states, 0);
@@ -170,20 +176,14 @@ TEST(TreeNewtonEuler, MatchesKaneAtRandomStatesInBothForms) {
   EXPECT_LT(confluence.worst, 1e-10);
 }
 
+TEST(TreeNewtonEuler, MatchesKaneAtRandomStatesInBothForms) {
+  expect_match_in_both_forms<system::Attitude::kEuler>(11u, 40);
+}
+
 // Quaternion attitude (issue 14): the payload's free joint and every canopy's ball joint carry
 // quaternions; the Newton-Euler side writes the ball joint's relations out itself (G = 1).
 TEST(TreeNewtonEuler, MatchesKaneWithQuaternionJoints) {
-  using PayloadQ = ClusterLayout<3, AttachmentForm::kPayload, system::Attitude::kQuaternion>;
-  using ConfluenceQ = ClusterLayout<3, AttachmentForm::kConfluence, system::Attitude::kQuaternion>;
-  const io::Scenario payload_sc = io::scenario_from_toml(three_mains_toml(), "<three mains>");
-  const RandomStateResult payload = compare_at_random_states<PayloadQ>(payload_sc, 21u, 30);
-  const RandomStateResult confluence =
-      compare_at_random_states<ConfluenceQ>(three_mains_confluence(), 22u, 30);
-  RecordProperty("max_rel_udot_diff_payload", fmt::format("{:.3e}", payload.worst));
-  RecordProperty("max_rel_udot_diff_confluence", fmt::format("{:.3e}", confluence.worst));
-  EXPECT_GT(payload.contact_states, 0);
-  EXPECT_LT(payload.worst, 1e-10);
-  EXPECT_LT(confluence.worst, 1e-10);
+  expect_match_in_both_forms<system::Attitude::kQuaternion>(21u, 30);
 }
 
 // Rigid risers (MODEL.md 4, switch): the leg risers in the payload form, the main riser in the

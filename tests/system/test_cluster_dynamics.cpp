@@ -34,30 +34,45 @@ double energy_drift(const sim::RunResult& r) {
   return test::energy_drift(r.history);
 }
 
+// Every layout in both attitude forms (issue 14: a quaternion per joint, one more coordinate
+// each, named qw_ .. qz_, with the paper's angles derived in the history).
 TEST(ClusterLayouts, EveryLayoutParsesAndNamesItsState) {
   for (int n = 1; n <= kMaxCanopies; ++n) {
     for (bool confluence : {false, true}) {
-      ClusterOptions o;
-      o.canopies = n;
-      o.confluence = confluence;
-      o.end_time_s = 0.5;
-      const io::Scenario sc = cluster_scenario(o);
-      const PrpsModel model(sc.params);
-      const int nu = 6 * n + (confluence ? 9 : 6);
-      EXPECT_EQ(sc.q0.size(), nu);
-      const StateNames names = state_names(model);
-      ASSERT_EQ(static_cast<int>(names.u.size()), nu);
-      EXPECT_EQ(names.q[0], "theta_pay");
-      if (n > 1 || confluence) {
-        EXPECT_EQ(names.q.back(), fmt::format("L_riser_main{}", n));
-        EXPECT_EQ(names.u.back(), fmt::format("L_riser_dot_main{}", n));
-      }
-      const sim::RunResult r = run(sc);
-      EXPECT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
-      EXPECT_NO_THROW(static_cast<void>(r.history.index(
-          n > 1 || confluence ? fmt::format("riser_tension_main{}", n) : "riser_tension")));
-      if (confluence) {
-        EXPECT_NO_THROW(static_cast<void>(r.history.index("riser_tension_confluence")));
+      for (const bool quaternion : {false, true}) {
+        ClusterOptions o;
+        o.canopies = n;
+        o.confluence = confluence;
+        o.end_time_s = 0.5;
+        o.attitude = quaternion ? "quaternion" : "euler";
+        const io::Scenario sc = cluster_scenario(o);
+        const PrpsModel model(sc.params);
+        const int nu = 6 * n + (confluence ? 9 : 6);
+        EXPECT_EQ(sc.q0.size(), nu + (quaternion ? 1 + n : 0));
+        const StateNames names = state_names(model);
+        ASSERT_EQ(static_cast<int>(names.u.size()), nu);
+        EXPECT_EQ(names.q[0], quaternion ? "qw_pay" : "theta_pay");
+        EXPECT_EQ(names.u[0], "p_pay");
+        if (n > 1 || confluence) {
+          EXPECT_EQ(names.q.back(), fmt::format("L_riser_main{}", n));
+          EXPECT_EQ(names.u.back(), fmt::format("L_riser_dot_main{}", n));
+        }
+        const sim::RunResult r = run(sc);
+        EXPECT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
+        EXPECT_NO_THROW(static_cast<void>(r.history.index(
+            n > 1 || confluence ? fmt::format("riser_tension_main{}", n) : "riser_tension")));
+        if (confluence) {
+          EXPECT_NO_THROW(static_cast<void>(r.history.index("riser_tension_confluence")));
+        }
+        const std::string s = n > 1 || confluence ? fmt::format("_main{}", n) : "";
+        for (const std::string& c :
+             {std::string("theta_pay"), std::string("phi_pay"), "theta_par" + s, "psi_par" + s}) {
+          EXPECT_NO_THROW(static_cast<void>(r.history.index(c))) << c;
+        }
+        if (quaternion) {
+          EXPECT_NO_THROW(static_cast<void>(r.history.index("qz_par" + s)));
+          EXPECT_NO_THROW(static_cast<void>(r.history.index("wx_rel_par" + s)));
+        }
       }
     }
   }

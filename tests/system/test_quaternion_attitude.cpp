@@ -21,7 +21,6 @@
 #include "prps/sim/simulation.hpp"
 #include "prps/system/prps_model.hpp"
 #include "prps/system/state_mapping.hpp"
-#include "prps/system/state_names.hpp"
 #include "test_support.hpp"
 
 namespace prps::system {
@@ -285,36 +284,6 @@ TEST(QuaternionAttitude, StateConversionsRoundTrip) {
         }
       });
     });
-  }
-}
-
-// Every layout flies in quaternion attitude and names its quaternions.
-TEST(QuaternionAttitude, EveryLayoutFliesAndNamesItsQuaternions) {
-  for (int n = 1; n <= kMaxCanopies; ++n) {
-    for (bool confluence : {false, true}) {
-      ClusterOptions o;
-      o.canopies = n;
-      o.confluence = confluence;
-      o.end_time_s = 0.5;
-      o.attitude = "quaternion";
-      const io::Scenario sc = test::cluster_scenario(o);
-      const PrpsModel model(sc.params);
-      const int nu = 6 * n + (confluence ? 9 : 6);
-      EXPECT_EQ(sc.q0.size(), nu + 1 + n);
-      EXPECT_EQ(sc.u0.size(), nu);
-      const StateNames names = state_names(model);
-      EXPECT_EQ(names.q[0], "qw_pay");
-      EXPECT_EQ(names.u[0], "p_pay");
-      const sim::RunResult r = run(sc);
-      EXPECT_EQ(r.status, sim::RunStatus::kCompleted) << r.message;
-      for (const std::string c : {"theta_pay", "psi_pay", "phi_pay"}) {
-        EXPECT_NO_THROW(static_cast<void>(r.history.index(c))) << c;
-      }
-      const std::string s = n > 1 || confluence ? fmt::format("_main{}", n) : "";
-      for (const std::string c : {"qw_par", "theta_par", "wx_rel_par"}) {
-        EXPECT_NO_THROW(static_cast<void>(r.history.index(c + s))) << c + s;
-      }
-    }
   }
 }
 
