@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -98,31 +99,38 @@ double largest_jump(const sim::TimeHistory& h, const std::string& name) {
   return jump;
 }
 
-// A run of srb_validation with its theta_pay_deg replaced by `initial`, ended at 20 s (the tumbling
-// booster takes 3.5 min and a million steps to land: measured in the closing note of issue 14).
-io::Scenario perturbed_validation(const std::string& initial, const char* attitude) {
+// A run of srb_validation with its theta_pay_deg replaced by `initial`, to the ground or ended at
+// `end_time_s` (a canopy twisted through 90 deg sets the system tumbling: 290 000 steps to land).
+io::Scenario perturbed_validation(const std::string& initial, const char* attitude,
+                                  std::optional<double> end_time_s = std::nullopt) {
   std::string toml = shipped("srb_validation");
   toml = std::regex_replace(toml, std::regex("\ntheta_pay_deg = 20.0"), "\n" + initial);
-  toml = std::regex_replace(toml, std::regex("\nend_time_s = [^\n]*"), "\nend_time_s = 20.0");
+  if (end_time_s) {
+    toml = std::regex_replace(toml, std::regex("\nend_time_s = [^\n]*"),
+                              fmt::format("\nend_time_s = {}", *end_time_s));
+  }
   return with_attitude(toml, attitude, 1e-7);
 }
 
-// A payload started level at psi = 85 deg yawing at 20 deg/s turns its axis through the
-// horizontal Y_N (psi = 90 deg) within 0.3 s: the Euler form stops there (located singularity; it
-// refuses a start at 89.99 deg), the quaternion form flies on, and its derived Y-Z-X angles show
-// the crossing (theta and phi turn over by 180 deg). (Pitched by 20 deg, the same spin only comes
-// within 0.2 deg of 90 deg, which the Euler form survives with angle rates near 1600 deg/s.)
-TEST(QuaternionAttitude, PayloadYawsThroughNinetyDegrees) {
+// A payload started level at psi = 89 deg yawing at 20 deg/s turns its axis through the
+// horizontal Y_N (psi = 90 deg) within 0.06 s: the Euler form stops there (located singularity;
+// it refuses a start at 89.99 deg), the quaternion form flies on to the ground, and its derived
+// Y-Z-X angles show the crossing (theta and phi turn over by 180 deg). (Pitched by 20 deg, the
+// same spin from 85 deg only comes within 0.2 deg of 90 deg, which the Euler form survives with
+// angle rates near 1600 deg/s.)
+TEST(QuaternionAttitude, PayloadYawsThroughNinetyDegreesToTheGround) {
   EXPECT_THROW(static_cast<void>(
                    perturbed_validation("psi_pay_deg = 89.99\nr_pay_deg_per_s = 20.0", "euler")),
                io::ScenarioError);
-  const std::string spin = "theta_pay_deg = 0.0\npsi_pay_deg = 85.0\nr_pay_deg_per_s = 20.0";
+  const std::string spin = "theta_pay_deg = 0.0\npsi_pay_deg = 89.0\nr_pay_deg_per_s = 20.0";
   const sim::RunResult euler = run(perturbed_validation(spin, "euler"));
   EXPECT_EQ(euler.status, sim::RunStatus::kSingularity) << euler.message;
-  EXPECT_LT(euler.t_final_s, 0.3);
+  EXPECT_LT(euler.t_final_s, 0.06);
   const sim::RunResult quaternion = run(perturbed_validation(spin, "quaternion"));
-  EXPECT_EQ(quaternion.status, sim::RunStatus::kCompleted) << quaternion.message;
-  EXPECT_NEAR(quaternion.t_final_s, 20.0, 1e-9);
+  EXPECT_EQ(quaternion.status, sim::RunStatus::kGround) << quaternion.message;
+  for (const sim::RunEvent& e : quaternion.events) {
+    EXPECT_NE(e.kind, sim::EventKind::kPayloadSingularity);
+  }
   EXPECT_GT(largest_jump(quaternion.history, "theta_pay"), 150.0 * kDegToRad);
 }
 
@@ -132,16 +140,16 @@ TEST(QuaternionAttitude, PayloadYawsThroughNinetyDegrees) {
 TEST(QuaternionAttitude, CanopyTwistsThroughNinetyDegrees) {
   const std::string twist =
       "theta_pay_deg = 20.0\nphi_par_deg = 85.0\nphi_par_dot_deg_per_s = 20.0";
-  const sim::RunResult euler = run(perturbed_validation(twist, "euler"));
+  const sim::RunResult euler = run(perturbed_validation(twist, "euler", 20.0));
   EXPECT_EQ(euler.status, sim::RunStatus::kSingularity) << euler.message;
-  const sim::RunResult quaternion = run(perturbed_validation(twist, "quaternion"));
+  const sim::RunResult quaternion = run(perturbed_validation(twist, "quaternion", 20.0));
   EXPECT_EQ(quaternion.status, sim::RunStatus::kCompleted) << quaternion.message;
   EXPECT_NEAR(quaternion.t_final_s, 20.0, 1e-9);
   // Twisting away from the singularity both forms fly: the same motion to the tolerance.
   const std::string away =
       "theta_pay_deg = 20.0\nphi_par_deg = 85.0\nphi_par_dot_deg_per_s = -10.0";
-  const sim::RunResult e = run(perturbed_validation(away, "euler"));
-  const sim::RunResult q = run(perturbed_validation(away, "quaternion"));
+  const sim::RunResult e = run(perturbed_validation(away, "euler", 20.0));
+  const sim::RunResult q = run(perturbed_validation(away, "quaternion", 20.0));
   ASSERT_EQ(e.status, sim::RunStatus::kCompleted) << e.message;
   ASSERT_EQ(q.status, sim::RunStatus::kCompleted) << q.message;
   EXPECT_LT(column_difference(e.history, q.history, "x0"), 1e-5);
