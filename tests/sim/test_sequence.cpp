@@ -321,6 +321,44 @@ actions = [{ jettison = "part", mass_kg = 5000.0, inertia_kg_m2 = [1e4, 2e4, 3e4
   EXPECT_DOUBLE_EQ(named(b1, "payload").mass_kg, named(b0, "payload").mass_kg - 5000.0);
 }
 
+// Energy at a release without impulse (issue 13, verification): in vacuum without dampers, a part
+// jettisoned and a leg released on it in the same event take exactly their share of the energy
+// along, so the energy before equals the retained system's after plus the released flight's at
+// its start (kinetic, gravity and riser strain; both forms of attitude).
+TEST(Sequence, ReleaseWithItsCarrierKeepsTheTotalEnergy) {
+  for (const char* attitude : {"euler", "quaternion"}) {
+    ClusterOptions o;
+    o.canopies = 3;
+    o.end_time_s = 1.5;
+    o.attitude = attitude;
+    o.extra = R"(
+[[event]]
+name = "drop"
+when = { time_s = 1.0 }
+actions = [{ jettison = "part", mass_kg = 5000.0, inertia_kg_m2 = [1e4, 2e4, 3e4], cg_m = [-15.0, 0.5, -0.3] },
+           { release = "main3", fly_on = true, carrier = "part" }]
+)";
+    const RunResult r = io::simulate_scenario(io::scenario_from_toml(cluster_toml(o), "<drop>"));
+    ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+    ASSERT_EQ(r.released.size(), 1u);
+    const TimeHistory& own = r.released[0].run.history;
+    const std::vector<std::size_t> at = rows_at(r.history, 1.0);
+    ASSERT_GE(at.size(), 2u);
+    ASSERT_EQ(own.at(0, 0), 1.0);
+    const auto energy = [](const TimeHistory& h, std::size_t row) {
+      return column(h, row, "energy_kinetic") + column(h, row, "energy_potential");
+    };
+    const double before = energy(r.history, at.front());
+    const double after = energy(r.history, at.back()) + energy(own, 0);
+    const double kinetic = column(r.history, at.front(), "energy_kinetic");
+    RecordProperty(fmt::format("released_share_{}", attitude),
+                   fmt::format("{:.3e}", energy(own, 0) / kinetic));
+    RecordProperty(fmt::format("energy_jump_{}", attitude),
+                   fmt::format("{:.3e}", (after - before) / kinetic));
+    EXPECT_NEAR(after, before, 1e-9 * kinetic) << attitude;
+  }
+}
+
 TEST(Sequence, SrbFullSequenceLandsAtTheSourcedSpeed) {
   const io::Scenario sc =
       io::load_scenario(std::string(PRPS_SOURCE_DIR) + "/scenarios/srb_full_sequence.toml");
