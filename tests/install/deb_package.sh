@@ -2,7 +2,8 @@
 # The Debian package (issue 18): built by CPack, installed with apt-get (which resolves its
 # declared dependencies), used as a user would -- the command on PATH, a shipped scenario from
 # /usr/share/prps, `import prps` from /usr/bin/python3 with no PYTHONPATH, the C++ example built
-# against the installed CMake package -- then purged, leaving none of its files behind.
+# against the installed CMake package -- then installed over an older version (an upgrade) and
+# purged, leaving none of its files behind.
 # Needs root; skipped (exit 0, said so) without it or when a prps package is already installed.
 # Usage: deb_package.sh BUILD_DIR VERSION
 set -eu
@@ -43,10 +44,37 @@ cmake -S /usr/share/prps/examples/cpp -B example -DCMAKE_BUILD_TYPE=Release > ex
 cmake --build example >> example.log
 ./example/touchdown /usr/share/prps/scenarios/srb_validation.toml | grep -q "ground at t ="
 
+# Upgrade over an older version: the same package repacked as 0.0.1 with a file the new one no
+# longer has. Installing the new package over it must leave the new version working and the
+# obsolete file gone (dpkg replaces the old package's files as one transaction).
+DEBIAN_FRONTEND=noninteractive apt-get purge -y -q prps > purge.log 2>&1
+dpkg-deb -R "$deb" old
+sed -i "s/^Version: .*/Version: 0.0.1/" old/DEBIAN/control
+mkdir -p old/usr/share/prps
+echo "a file of prps 0.0.1 only" > old/usr/share/prps/obsolete_0.0.1.txt
+( cd old && find usr -type f -exec md5sum {} + > DEBIAN/md5sums )
+dpkg-deb -b old prps_0.0.1_amd64.deb > /dev/null
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q ./prps_0.0.1_amd64.deb > apt_old.log 2>&1
+test "$(dpkg-query -W -f='${Version}' prps)" = 0.0.1
+test -f /usr/share/prps/obsolete_0.0.1.txt
+DEBIAN_FRONTEND=noninteractive apt-get install -y -q "$deb" > apt_upgrade.log 2>&1
+test "$(dpkg-query -W -f='${Version}' prps)" = "$version"
+test "$(dpkg-query -W -f='${Status}' prps)" = "install ok installed"
+test ! -e /usr/share/prps/obsolete_0.0.1.txt
+test "$(prps --version)" = "$version"
+prps run /usr/share/prps/scenarios/srb_validation.toml -o upgraded --no-wall-time > upgraded.log
+cmp run/summary.json upgraded/summary.json
+env -u PYTHONPATH /usr/bin/python3 -c "import prps; assert prps.__version__ == '$version'"
+dpkg -L prps > files_upgraded
+
 DEBIAN_FRONTEND=noninteractive apt-get purge -y -q prps > purge.log 2>&1
 left=0
 while read -r f; do
   if [ -f "$f" ] || [ -L "$f" ]; then echo "left behind: $f"; left=1; fi
 done < files
+while read -r f; do
+  if [ -f "$f" ] || [ -L "$f" ]; then echo "left behind after the upgrade: $f"; left=1; fi
+done < files_upgraded
+test ! -e /usr/share/prps/obsolete_0.0.1.txt
 test "$left" = 0
-echo "Debian package OK: $(wc -l < files) paths installed and removed"
+echo "Debian package OK: $(wc -l < files) paths installed, upgraded over 0.0.1 and removed"
