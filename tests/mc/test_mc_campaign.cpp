@@ -101,6 +101,22 @@ TEST(McCampaign, NonScalarKeysAndBadLawsAreErrors) {
               HasSubstr("give 'nominal'"));
 }
 
+// [campaign] attitude (issue 14) sets every run's attitude form; a misspelt one is located.
+TEST(McCampaign, AttitudeSetsEveryRunsForm) {
+  const std::string head =
+      "[campaign]\nscenario = \"short_descent.toml\"\nruns = 2\nmaster_seed = 7\n";
+  const Campaign c = campaign_from_toml(head + "attitude = \"quaternion\"\n", "inline.toml", kData);
+  const io::Scenario sc = scenario_for_run(c, sample_run(c, 1));
+  EXPECT_EQ(sc.params.attitude, system::Attitude::kQuaternion);
+  EXPECT_EQ(sc.q0.size(), 14);  // a quaternion for the payload and one for the canopy
+  const Campaign plain = campaign_from_toml(head, "inline.toml", kData);
+  EXPECT_EQ(scenario_for_run(plain, sample_run(plain, 1)).params.attitude,
+            system::Attitude::kEuler);
+  EXPECT_THAT(
+      error_of_text(head + "attitude = \"quaternions\"\n"),
+      AllOf(HasSubstr("inline.toml"), HasSubstr("campaign.attitude"), HasSubstr("\"quaternion\"")));
+}
+
 TEST(McCampaign, SamplesApplyWithTheirModes) {
   const Campaign c = campaign_with(
       "[[dispersion]]\npath = \"riser.stiffness_N_per_m\"\nlaw = \"normal\"\nmean = 1.0\n"
