@@ -113,6 +113,8 @@ class SequenceRunner {
     std::vector<StopTarget> targets;
     RunSettings part_run = run_;
     part_run.stop_conditions.clear();
+    // The part's rows go straight into the sequence's table (PartWatcher), stored once.
+    part_run.rows_to_watcher_only = true;
     while (true) {
       // Everything that happens at this instant, then the system of the next part: a state the
       // sequence cannot fly ends the run here, keeping what it flew.

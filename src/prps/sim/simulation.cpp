@@ -317,7 +317,8 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
       static_cast<std::size_t>(
           std::min((run.end_time_s - run.start_time_s) / run.output_interval_s, 1e6)) +
       2;
-  if (run.record_history) result.history.reserve_rows(expected_rows);
+  const bool keep_rows = run.record_history && !run.rows_to_watcher_only;
+  if (keep_rows) result.history.reserve_rows(expected_rows);
   if (watcher) watcher->columns(result.history.columns());
 
   Eom stages;   // integrator stages
@@ -343,7 +344,7 @@ RunResult simulate_with(const system::PrpsModel& model, const StateVector& q0,
     if (run.record_history) {
       const system::Energy e = outputs.energy(model, y);
       fill_row<L>(RowContext<L>{model, t, y, ws_output, e}, row);
-      result.history.append(row.data());
+      if (keep_rows) result.history.append(row.data());
       if (watcher) watcher->row(row.data());
     }
     accumulate_metrics<L>(model, t, y, ws_output, result.metrics);

@@ -52,6 +52,10 @@ struct RunSettings {
   /// Store the output rows in RunResult::history; off, the rows still feed the metrics (Monte
   /// Carlo campaigns keep only the summary and skip the cost of the columns).
   bool record_history = true;
+  /// With record_history, hand the rows to the RunWatcher only and keep none in
+  /// RunResult::history (its columns stay): a staged sequence merges each part's rows into its
+  /// own table as they come, so the part's copy would double the memory.
+  bool rows_to_watcher_only = false;
   /// Stop with kWallTimeBudget once the run has used this much wall-clock time (checked at the
   /// output times); unset: no limit. A safeguard for campaigns, not a deterministic stop.
   std::optional<double> wall_time_limit_s = std::nullopt;
