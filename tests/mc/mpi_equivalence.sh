@@ -18,6 +18,13 @@ done
   -j 1 --no-plot --max-runs 9 > /dev/null
 "$mpirun" --allow-run-as-root --oversubscribe -n 2 "$prps" mc "$campaign" -o "$work/mpi_resume" \
   -j 1 --no-plot --resume > /dev/null
-for f in runs.csv statistics.json footprint.kml; do cmp "$work/j1/$f" "$work/mpi_resume/$f"; done
+# On a difference, show the differing lines (a rare failure under load, not yet explained: the
+# log keeps the evidence).
+for f in runs.csv statistics.json footprint.kml; do
+  cmp "$work/j1/$f" "$work/mpi_resume/$f" || {
+    diff "$work/j1/$f" "$work/mpi_resume/$f" | head -20
+    exit 1
+  }
+done
 rm -rf "$work"
 echo "mpirun -n 2, -j 1 and -j 2 outputs are identical"
