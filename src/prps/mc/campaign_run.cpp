@@ -88,6 +88,11 @@ CampaignRunReport run_campaign(const Campaign& c, const CampaignRunOptions& o) {
     pending.resize(static_cast<std::size_t>(*o.max_runs));
   }
   const bool budget_cut = static_cast<long>(done.size() + pending.size()) < c.runs;
+  // Every rank has read the partial table before rank 0 rewrites it below (its stream starts by
+  // writing the table anew): rank 0's gather returns only once every rank has called it. Without
+  // this a slow rank could read a half-rewritten table, take other runs for done, and the
+  // resumed campaign differed from an uninterrupted one (seen under load in mc_mpi_equivalence).
+  if (o.resume && o.ranks > 1) static_cast<void>(o.gather(std::string()));
 
   // This rank's share, run on its threads; then every rank's rows meet on rank 0.
   std::vector<long> mine;
