@@ -461,6 +461,22 @@ std::optional<Vec4> read_initial_quaternion(TableReader& t, std::string_view key
   return q.normalized();
 }
 
+// The canopy's initial attitude relative to its riser, when [initial] gives it as a quaternion.
+std::optional<Vec4> read_canopy_quaternion(TableReader& initial) {
+  return read_initial_quaternion(initial, "quaternion_par",
+                                 {"theta_par_deg", "phi_par_deg", "psi_par_deg"});
+}
+
+// A leg given its canopy quaternion: the parachute rates of `u` (a scratch state in the paper's
+// indexes, read by axis Y, X, Z) become its relative angular velocity's y, x and z.
+void set_canopy_quaternion(const std::optional<Vec4>& q, const sim::StateVector& u,
+                           system::LegState& leg) {
+  if (!q) return;
+  leg.canopy_form = system::CanopyForm::kQuaternion;
+  for (int a = 0; a < 4; ++a) leg.canopy_q[a] = (*q)[a];
+  leg.canopy_u = {u[system::kPhiPar], u[system::kThetaPar], u[system::kPsiPar]};
+}
+
 // The payload's initial quaternion, when [initial] gives one.
 void read_payload_quaternion(TableReader& initial, system::SystemState& s) {
   if (const auto q = read_initial_quaternion(initial, "quaternion_pay",
@@ -580,14 +596,7 @@ void read_one_canopy(TableReader& root, Scenario& sc) {
   // Quaternion attitude, or an attitude given as quaternions: through the layout-free state.
   system::SystemState start = system::split_state(system::LayoutId{}, sc.q0, sc.u0);
   read_payload_quaternion(initial, start);
-  if (const auto q = read_initial_quaternion(initial, "quaternion_par",
-                                             {"theta_par_deg", "phi_par_deg", "psi_par_deg"})) {
-    start.legs[0].canopy_form = system::CanopyForm::kQuaternion;
-    for (int a = 0; a < 4; ++a) start.legs[0].canopy_q[a] = (*q)[a];
-    // The rates were read as angle rates; with a quaternion they are omega_rel by axis.
-    start.legs[0].canopy_u = {sc.u0[system::kThetaPar + 1], sc.u0[system::kThetaPar],
-                              sc.u0[system::kThetaPar + 2]};
-  }
+  set_canopy_quaternion(read_canopy_quaternion(initial), sc.u0, start.legs[0]);
   system::join_state({1, system::AttachmentForm::kPayload, sc.params.attitude}, start, sc.q0,
                      sc.u0);
   initial.finish();
@@ -737,8 +746,7 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
     for (int a = 0; a < 3; ++a) entries.push_back({system::kThetaPar + a, system::kThetaPar + a});
     read_initial_entries(initial, entries, q, u);
     check_rigid_start(initial, leg.riser, u[system::kLRiser]);
-    const std::optional<Vec4> canopy_quaternion = read_initial_quaternion(
-        initial, "quaternion_par", {"theta_par_deg", "phi_par_deg", "psi_par_deg"});
+    const std::optional<Vec4> canopy_quaternion = read_canopy_quaternion(initial);
     if (t.has("deployment")) {
       if (confluence) {
         t.fail("deployment", "deployment from the payload needs the payload attachment form");
@@ -755,12 +763,7 @@ void read_cluster(TableReader& root, Scenario& sc, const std::set<std::string>* 
     initial.finish();
     t.finish();
     system::LegState entry = leg_state(q, u);
-    if (canopy_quaternion) {
-      entry.canopy_form = system::CanopyForm::kQuaternion;
-      for (int a = 0; a < 4; ++a) entry.canopy_q[a] = (*canopy_quaternion)[a];
-      // The rates were read by axis (Y, X, Z): with a quaternion they are omega_rel's y, x, z.
-      entry.canopy_u = {u[system::kThetaPar + 1], u[system::kThetaPar], u[system::kThetaPar + 2]};
-    }
+    set_canopy_quaternion(canopy_quaternion, u, entry);
     if (legs) {
       sim::SequenceLeg s;
       s.params = leg;
