@@ -90,6 +90,15 @@ foreach(PRPS_LAYOUT_FORM payload confluence)
       set(instance ${CMAKE_CURRENT_BINARY_DIR}/generated/equations_${PRPS_LAYOUT_FORM}_${PRPS_LAYOUT_CANOPIES}_${attitude}.cpp)
       configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/prps/system/equations_instance.cpp.in ${instance} @ONLY)
       list(APPEND PRPS_LIB_SOURCES ${instance})
+      # A cluster's equations are one large function per stage (7+ bodies unrolled), past GCC's
+      # default growth limits for large functions, so GCC left Eigen's small fixed-size kernels
+      # as out-of-line calls inside them: raising the limits cut BM_EomEvaluationCluster3 by a
+      # quarter (docs/performance.md, "Inlining the cluster"). The paper's system (N = 1) is
+      # already fully inlined and measured no better with them, so it keeps the defaults.
+      if(PRPS_LAYOUT_CANOPIES GREATER 1 AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        set_source_files_properties(${instance} PROPERTIES COMPILE_OPTIONS
+          "--param=large-function-growth=1000;--param=large-function-insns=20000;--param=inline-unit-growth=1000")
+      endif()
     endforeach()
   endforeach()
 endforeach()

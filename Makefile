@@ -151,9 +151,12 @@ clean:
 # And three of the sequence campaign tests (132, 83 and 76 s under ASan, 2 s together normally):
 # the stage and released-leg columns, their statistics and footprints still run sanitized in
 # McSequence.ColumnsFollowTheSequence and McSequence.ReleasedLegsHaveTheirFootprints, the resume
-# path in McCampaign.*.
+# path in McCampaign.*. And the two whole Orion-like sequences (the full sequence with its
+# one-drogue-out variant, and the main-out streamer to the ground: 36 and 20 s under ASan, 1.5 s
+# normally): their actions (deploy, extract, release, fly-on, failures) run sanitized in the
+# short Sequence.* tests.
 ASAN_DIR ?= build-asan
-ASAN_EXCLUDE := ^ClusterDynamics\.|^Cli\.CampaignStoppedBySigterm|^QuaternionAttitude\.(VacuumEnergy|AgreesWithEuler)|^McSequence\.(StageColumnsEqualTheRunsStageTable|ResumedCampaignEqualsAnUninterruptedOne|AStageThatDoesNotHappenIsNaNAndNotCounted)
+ASAN_EXCLUDE := ^ClusterDynamics\.|^Cli\.CampaignStoppedBySigterm|^QuaternionAttitude\.(VacuumEnergy|AgreesWithEuler)|^McSequence\.(StageColumnsEqualTheRunsStageTable|ResumedCampaignEqualsAnUninterruptedOne|AStageThatDoesNotHappenIsNaNAndNotCounted)|^Sequence\.OrionLike(FullSequenceAndItsOneDrogueOutVariant|MainOutStreamsAboveTheCapsuleToTheGround)
 test-asan: deps
 	@if [ ! -f $(ASAN_DIR)/build.ninja ]; then \
 	  CXX=clang++ cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -5,6 +5,9 @@ add_executable(prps_bench ${PRPS_BENCH_SOURCES})
 target_link_libraries(prps_bench PRIVATE prps_lib benchmark::benchmark benchmark::benchmark_main
                                          prps_warnings)
 target_compile_definitions(prps_bench PRIVATE PRPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The tests' scenario fixtures (tests/cluster_support.hpp: the vacuum cluster of
+# BM_EomEvaluationCluster3Vacuum), so a benchmark and a test fly the same system.
+target_include_directories(prps_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # Smoke test: every benchmark runs once in the test suite, so a broken benchmark fails CI.
 if(PRPS_BUILD_TESTS)

@@ -2,6 +2,7 @@
 // (issue targets: < 0.5 us per evaluation, < 2 us per RK4 step on the project machine).
 #include <benchmark/benchmark.h>
 
+#include "cluster_support.hpp"
 #include "prps/io/scenario.hpp"
 #include "prps/sim/rk4.hpp"
 #include "prps/system/prps_model.hpp"
@@ -85,23 +86,27 @@ BENCHMARK(BM_EomEvaluationCluster3<system::Attitude::kQuaternion>)
 // vacuum (gravity and riser only) and BM_EomEvaluationCluster3 the three mains with every load
 // (air, wind, payload and canopy aerodynamics, wake, inflation, apparent mass, contact). These
 // two pair each with its counterpart: the paper's system with every load, reefed at t = 3 s of
-// the end-to-end case (the cluster benchmark's state), and the three mains in vacuum.
+// the end-to-end case (the cluster benchmark's state), and three of the vacuum case's legs (the
+// same payload, riser and fixed-mass parachute, no air: the tests' cluster fixture) on one
+// payload, every body moving relative to the others.
 void BM_EomEvaluationReefed(benchmark::State& state) {
   time_derivatives<system::ClusterLayout<1, system::AttachmentForm::kPayload>>(
       state, shipped("end_to_end.toml"), 3.0, 20.3);
 }
 BENCHMARK(BM_EomEvaluationReefed);
 
+template <system::Attitude A>
 void BM_EomEvaluationCluster3Vacuum(benchmark::State& state) {
-  io::Scenario sc = shipped("srb_three_mains.toml");
-  sc.params.environment.atmosphere = models::AtmosphereKind::kNone;
-  sc.params.environment.constant_density_kg_per_m3.reset();
-  sc.params.environment.wind = {};
-  sc.params.contact = {};
-  time_derivatives<system::ClusterLayout<3, system::AttachmentForm::kPayload>>(state, sc, 3.0,
-                                                                               20.3);
+  test::ClusterOptions o;
+  o.canopies = 3;
+  o.damping = true;
+  time_derivatives<system::ClusterLayout<3, system::AttachmentForm::kPayload, A>>(
+      state, test::cluster_scenario(o), 0.0);
 }
-BENCHMARK(BM_EomEvaluationCluster3Vacuum);
+BENCHMARK(BM_EomEvaluationCluster3Vacuum<system::Attitude::kEuler>)
+    ->Name("BM_EomEvaluationCluster3Vacuum");
+BENCHMARK(BM_EomEvaluationCluster3Vacuum<system::Attitude::kQuaternion>)
+    ->Name("BM_EomEvaluationCluster3VacuumQuaternion");
 
 void BM_Rk4Step(benchmark::State& state) {
   const io::Scenario sc = vacuum_check();

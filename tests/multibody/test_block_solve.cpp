@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "cluster_support.hpp"
@@ -83,6 +84,63 @@ TEST(BlockSolve, EveryClusterLayoutSolvesByLegBlocks) {
   check<2, AttachmentForm::kConfluence>(true);
   check<3, AttachmentForm::kConfluence>(true);
   check<4, AttachmentForm::kConfluence>(true);
+}
+
+// A leg block that is not positive definite (no physical state gives one: here one leg's
+// riser-length pivot is made negative) sends the solve to the full fallback, which still solves
+// the system; the other legs' blocks being fine does not matter.
+TEST(BlockSolve, AnIndefiniteLegFallsBackToTheFullSolve) {
+  using L = ClusterLayout<3, system::AttachmentForm::kPayload>;
+  constexpr int NU = L::kNu;
+  test::ClusterOptions o;
+  o.damping = true;
+  const io::Scenario sc = test::cluster_scenario(o);
+  const system::PrpsModel model(sc.params);
+  system::WorkspaceOf<L> ws;
+  system::evaluate<L>(model, 0.0, sc.q0, sc.u0, ws);
+  KaneSystem<NU> sys = ws.kane;
+  const int e = L::riser_extension(1);
+  sys.mass_matrix(e, e) = -sys.mass_matrix(e, e);
+  const Mat<NU, NU> M = sys.mass_matrix.template selfadjointView<Eigen::Upper>();
+  Vec<NU> x_chol;
+  ASSERT_FALSE(cholesky_solve<NU>(M, sys.rhs, x_chol));  // indefinite
+  const Vec<NU> x_blocks = solve_udot<L::kTopology>(sys);
+  const Vec<NU> x_full = lu_solve<NU>(M, sys.rhs);
+  ASSERT_TRUE(x_blocks.allFinite());
+  EXPECT_LE((x_blocks - x_full).cwiseAbs().maxCoeff(), 1e-10 * x_full.cwiseAbs().maxCoeff());
+}
+
+// The batched factorization (linear_solve.hpp, interleaved pivot by pivot) gives each system
+// the factors and forward substitution it gets alone, bit for bit: the batch reorders
+// independent operations only.
+TEST(BlockSolve, BatchedFactorizationEqualsOneAtATime) {
+  constexpr int N = 6, K = 7, B = 3;
+  std::array<Mat<N, N>, B> W;
+  std::array<Mat<K, N>, B> X;
+  for (int b = 0; b < B; ++b) {
+    const Mat<N, N> A = Mat<N, N>::Random();
+    W[b] = A * A.transpose() + (1.0 + b) * Mat<N, N>::Identity();
+    X[b] = Mat<K, N>::Random();
+  }
+  const std::array<Mat<N, N>, B> W0 = W;
+  std::array<Mat<N, N>, B> W_batch = W;
+  std::array<Mat<K, N>, B> X_batch = X;
+  std::array<Vec<N>, B> inv_d_batch;
+  ASSERT_TRUE((detail::ldlt_forward_unrolled<N, Triangle::kLower, B>(
+      W_batch.data(), inv_d_batch.data(), X_batch.data())));
+  for (int b = 0; b < B; ++b) {
+    Vec<N> inv_d;
+    ASSERT_TRUE((detail::ldlt_forward_unrolled<N, Triangle::kLower, 1>(&W[b], &inv_d, &X[b])));
+    EXPECT_EQ(inv_d, inv_d_batch[b]);
+    EXPECT_EQ(X[b], X_batch[b]);
+    EXPECT_EQ(W[b].triangularView<Eigen::StrictlyLower>().toDenseMatrix(),
+              W_batch[b].triangularView<Eigen::StrictlyLower>().toDenseMatrix());
+  }
+  // A pivot that is not positive in any member of the batch is reported.
+  W_batch = W0;
+  W_batch[2](0, 0) = -1.0;
+  ASSERT_FALSE((detail::ldlt_forward_unrolled<N, Triangle::kLower, B>(
+      W_batch.data(), inv_d_batch.data(), X_batch.data())));
 }
 
 TEST(BlockSolve, ChainsWithoutBranchesKeepTheFullSolve) {

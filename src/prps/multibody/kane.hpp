@@ -434,63 +434,89 @@ template <const auto& Topo>
 inline constexpr BlockPlan<kNuOf<Topo>, kNbOf<Topo>> kBlockPlan = make_block_plan<Topo>();
 
 /// solve_udot for a branching tree (a cluster) by block elimination of the arrowhead matrix
-/// (BlockPlan): each block A_c (a leg, 6 x 6) is factorized with its coupling C_c to the border
-/// and its right side, Z_c = A_c^-1 [C_c r_c]; the border solves its Schur complement
-/// S = M_bb - sum C_c^T A_c^-1 C_c; each block then back-substitutes x_c = A_c^-1 (r_c - C_c
-/// x_b). Every factorization is a small fixed-size one, unrolled; the work grows with the
-/// number of legs instead of with the cube of the number of speeds. Falls back to the full solve
-/// when a block or the border is not positive definite.
+/// (BlockPlan). Each block A_c (a leg, 6 x 6) is factorized, A_c = L D L^T, and carries its
+/// coupling C_c to the border and its right side r_c through the forward substitution only:
+/// [W_c w_c] = L^-1 [C_c r_c]. The border then solves its Schur complement
+/// S = M_bb - sum W_c^T D^-1 W_c, y = r_b - sum W_c^T D^-1 w_c, and each block back-substitutes
+/// x_c = L^-T D^-1 (w_c - W_c x_b). That is A_c^-1 applied once per block instead of to all of
+/// [C_c r_c] (BM_EomEvaluationCluster3Vacuum, docs/performance.md). Every block is its own
+/// unrolled instance (its speeds are constants), every factorization a small fixed-size one; the
+/// work grows with the number of legs instead of with the cube of the number of speeds. Falls
+/// back to the full solve when a block or the border is not positive definite.
 template <const auto& Topo>
 Vec<kNuOf<Topo>> solve_udot_blocks(const KaneSystem<kNuOf<Topo>>& sys) {
   constexpr int NU = kNuOf<Topo>;
   constexpr const auto& plan = kBlockPlan<Topo>;
-  constexpr int P = plan.block_size, NBd = plan.border_size;
+  constexpr int P = plan.block_size, NBd = plan.border_size, NC = plan.block_count;
   using math::static_for;
   const Mat<NU, NU>& M = sys.mass_matrix;
-  // Entry (i, j) of the symmetric M from its upper triangle.
-  const auto upper = [&M](int i, int j) { return i <= j ? M(i, j) : M(j, i); };
+  // Entry (I, J) of the symmetric M from its upper triangle.
+  const auto upper = [&M]<int I, int J>() { return I <= J ? M(I, J) : M(J, I); };
   Mat<NBd, NBd> S;
   Vec<NBd> y;
   static_for<0, NBd>([&](auto ac) {
     constexpr int a = decltype(ac)::value;
     static_for<0, NBd>([&](auto ec) {
       constexpr int e = decltype(ec)::value;
-      S(a, e) = upper(plan.border[a], plan.border[e]);
+      S(a, e) = upper.template operator()<plan.border[a], plan.border[e]>();
     });
     y[a] = sys.rhs[plan.border[a]];
   });
-  // Per block, transposed (one row per right side, contiguous per unknown): [C_c r_c]^T and
-  // Z_c^T = (A_c^-1 [C_c r_c])^T.
-  std::array<Mat<NBd + 1, P>, plan.block_count> Zt;
-  for (int c = 0; c < plan.block_count; ++c) {
-    const std::array<int, NU>& speeds = plan.block[c];
-    Mat<P, P> A;
-    Mat<NBd + 1, P> C_r_t;
+  // Per block: L and 1/D of A_c, and [W_c w_c]^T (one row per right side, contiguous per
+  // unknown, as the forward substitution updates them).
+  std::array<Mat<P, P>, NC> L;
+  std::array<Vec<P>, NC> inv_d;
+  std::array<Mat<NBd + 1, P>, NC> Wt;
+  static_for<0, NC>([&](auto cc) {
+    constexpr int c = decltype(cc)::value;
+    constexpr const std::array<int, NU>& speeds = plan.block[c];
     static_for<0, P>([&](auto ac) {
       constexpr int a = decltype(ac)::value;
-      static_for<0, P>([&](auto ec) {
+      static_for<a, P>([&](auto ec) {
         constexpr int e = decltype(ec)::value;
-        A(a, e) = upper(speeds[a], speeds[e]);
+        L[c](e, a) = upper.template operator()<speeds[e], speeds[a]>();
       });
       static_for<0, NBd>([&](auto mc) {
         constexpr int m = decltype(mc)::value;
-        C_r_t(m, a) = upper(speeds[a], plan.border[m]);
+        Wt[c](m, a) = upper.template operator()<speeds[a], plan.border[m]>();
       });
-      C_r_t(NBd, a) = sys.rhs[speeds[a]];
+      Wt[c](NBd, a) = sys.rhs[speeds[a]];
     });
-    if (!cholesky_solve_rows<P, NBd + 1>(A, C_r_t, Zt[c])) return solve_udot<NU>(sys);
-    const auto Ct = C_r_t.template topRows<NBd>();
-    S.noalias() -= Ct * Zt[c].template topRows<NBd>().transpose();
-    y.noalias() -= Ct * Zt[c].row(NBd).transpose();
-  }
+  });
+  const bool positive =
+      ldlt_forward_unrolled<P, Triangle::kLower, NC>(L.data(), inv_d.data(), Wt.data());
+  // [S y] -= sum over the block's unknowns a of (1/d_a) w_a [w_a^T w_r,a]: w_a, row a of W_c, is
+  // column a of Wt (contiguous), so each term is a few vector multiply-adds, on the lower
+  // triangle of S only (all the border's factorization reads). Eigen's product of the transposed
+  // blocks ran as scalar code: 30 % of the solve.
+  static_for<0, NC>([&](auto cc) {
+    constexpr int c = decltype(cc)::value;
+    static_for<0, P>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      const Vec<NBd> g = inv_d[c][a] * Wt[c].col(a).template head<NBd>();
+      static_for<0, NBd>([&](auto ec) {
+        constexpr int e = decltype(ec)::value;
+        S.col(e).template tail<NBd - e>() -= g.template tail<NBd - e>() * Wt[c](e, a);
+      });
+      y -= g * Wt[c](NBd, a);
+    });
+  });
   Vec<NBd> x_b;
-  if (!cholesky_solve<NBd>(S, y, x_b)) return solve_udot<NU>(sys);
+  if (!positive || !cholesky_solve<NBd>(S, y, x_b)) return solve_udot<NU>(sys);
   Vec<NU> x;
-  for (int m = 0; m < NBd; ++m) x[plan.border[m]] = x_b[m];
-  for (int c = 0; c < plan.block_count; ++c) {
-    const Vec<P> x_c = Zt[c].row(NBd).transpose() - Zt[c].template topRows<NBd>().transpose() * x_b;
-    for (int a = 0; a < P; ++a) x[plan.block[c][a]] = x_c[a];
-  }
+  static_for<0, NBd>([&](auto mc) {
+    constexpr int m = decltype(mc)::value;
+    x[plan.border[m]] = x_b[m];
+  });
+  static_for<0, NC>([&](auto cc) {
+    constexpr int c = decltype(cc)::value;
+    Vec<P> x_c = Wt[c].row(NBd).transpose() - Wt[c].template topRows<NBd>().transpose() * x_b;
+    ldlt_back_unrolled<P, Triangle::kLower>(L[c], inv_d[c], x_c);
+    static_for<0, P>([&](auto ac) {
+      constexpr int a = decltype(ac)::value;
+      x[plan.block[c][a]] = x_c[a];
+    });
+  });
   return x;
 }
 

@@ -83,39 +83,57 @@ template <class X>
   }
 }
 
-/// cholesky_solve fully unrolled (kUnrolledSolveSize unknowns or fewer), for one right-hand
-/// side (a vector) or several at once (the rows of a K x N matrix, the right sides transposed:
-/// one factorization for all; the block solve of kane.hpp).
-template <int N, Triangle Part, class X>
-bool cholesky_solve_unrolled(const Mat<N, N>& M, const X& b, X& x) {
+/// The factorization and forward substitution of cholesky_solve_unrolled, for a batch of B
+/// independent systems at once (arrays of B, or one object for B = 1): each W[b] (the matrix on
+/// entry, in the triangle Part) becomes L (unit diagonal implied), inv_d[b] the reciprocal pivots
+/// of D, and x[b] (the right sides on entry: a vector, or the rows of a K x N matrix) becomes L^-1
+/// x[b]. Returns false when a pivot is not positive. The batch is interleaved pivot by pivot, so
+/// the systems' serial chains (pivot -> reciprocal -> next pivot, a division each) overlap instead
+/// of following one another: the block solve of a cluster (kane.hpp) factorizes its legs so. It
+/// stops at the forward substitution, because the Schur complement of the border needs L^-1 of the
+/// coupling only.
+template <int N, Triangle Part, int B, class X>
+bool ldlt_forward_unrolled(Mat<N, N>* W, Vec<N>* inv_d, X* x) {
   using math::static_for;
-  Mat<N, N> W = M;  // the trailing matrix, then L (unit diagonal implied), in the triangle Part
-  Vec<N> inv_d;
   bool positive = true;
-  x = b;
   static_for<0, N>([&](auto jc) {
     constexpr int j = decltype(jc)::value;
-    const double d = lower_at<Part, j, j>(W);
-    positive = positive && d > 0.0;
-    inv_d[j] = 1.0 / d;
+    static_for<0, B>([&](auto bc) {
+      constexpr int b = decltype(bc)::value;
+      const double d = lower_at<Part, j, j>(W[b]);
+      positive = positive && d > 0.0;
+      inv_d[b][j] = 1.0 / d;
+    });
     static_for<j + 1, N>([&](auto cc) {
       constexpr int c = decltype(cc)::value;
-      const double l_cj = lower_at<Part, c, j>(W) * inv_d[j];
-      static_for<c, N>([&](auto rc) {
-        constexpr int r = decltype(rc)::value;
-        lower_at<Part, r, c>(W) -= l_cj * lower_at<Part, r, j>(W);
+      static_for<0, B>([&](auto bc) {
+        constexpr int b = decltype(bc)::value;
+        const double l_cj = lower_at<Part, c, j>(W[b]) * inv_d[b][j];
+        static_for<c, N>([&](auto rc) {
+          constexpr int r = decltype(rc)::value;
+          lower_at<Part, r, c>(W[b]) -= l_cj * lower_at<Part, r, j>(W[b]);
+        });
+        subtract_scaled(x[b], c, l_cj, j);  // L y = b, one column at a time
       });
-      subtract_scaled(x, c, l_cj, j);  // L y = b, one column at a time
     });
-    static_for<j + 1, N>([&](auto rc) {
-      constexpr int r = decltype(rc)::value;
-      lower_at<Part, r, j>(W) *= inv_d[j];
+    static_for<0, B>([&](auto bc) {
+      constexpr int b = decltype(bc)::value;
+      static_for<j + 1, N>([&](auto rc) {
+        constexpr int r = decltype(rc)::value;
+        lower_at<Part, r, j>(W[b]) *= inv_d[b][j];
+      });
     });
   });
-  if (!positive) return false;
-  // D z = y, L^T x = z. Each x[j] sums its terms from the last row up, so the newest unknown,
-  // x[j + 1], enters last: the serial chain of the back substitution is one multiply-add per
-  // unknown instead of N - 1 - j (the older terms are summed while x[j + 1] is computed).
+  return positive;
+}
+
+/// The rest of cholesky_solve_unrolled once ldlt_forward_unrolled has run: D z = y, L^T x = z.
+/// Each x[j] sums its terms from the last row up, so the newest unknown, x[j + 1], enters last:
+/// the serial chain of the back substitution is one multiply-add per unknown instead of
+/// N - 1 - j (the older terms are summed while x[j + 1] is computed).
+template <int N, Triangle Part, class X>
+void ldlt_back_unrolled(const Mat<N, N>& W, const Vec<N>& inv_d, X& x) {
+  using math::static_for;
   if constexpr (X::ColsAtCompileTime == 1) {
     x = x.cwiseProduct(inv_d);
   } else {
@@ -128,6 +146,19 @@ bool cholesky_solve_unrolled(const Mat<N, N>& M, const X& b, X& x) {
       subtract_scaled(x, j, lower_at<Part, r, j>(W), r);
     });
   });
+}
+
+/// cholesky_solve fully unrolled (kUnrolledSolveSize unknowns or fewer), for one right-hand
+/// side (a vector) or several at once (the rows of a K x N matrix, the right sides transposed:
+/// one factorization for all).
+template <int N, Triangle Part, class X>
+bool cholesky_solve_unrolled(const Mat<N, N>& M, const X& b, X& x) {
+  // The trailing matrix, then L (unit diagonal implied), in the triangle Part.
+  Mat<N, N> W = M;
+  Vec<N> inv_d;
+  x = b;
+  if (!ldlt_forward_unrolled<N, Part, 1>(&W, &inv_d, &x)) return false;
+  ldlt_back_unrolled<N, Part>(W, inv_d, x);
   return true;
 }
 
@@ -157,15 +188,6 @@ bool cholesky_solve(const Mat<N, N>& M, const Vec<N>& b, Vec<N>& x) {
   } else {
     return detail::cholesky_solve_unrolled<N, Part, Vec<N>>(M, b, x);
   }
-}
-
-/// Solves M X = B for K right sides at once (one factorization), given and returned transposed:
-/// Bt = B^T and Xt = X^T (K x N). Reads the triangle `Part` of M; N up to kUnrolledSolveSize.
-/// Returns false when M is not positive definite.
-template <int N, int K, Triangle Part = Triangle::kLower>
-bool cholesky_solve_rows(const Mat<N, N>& M, const Mat<K, N>& Bt, Mat<K, N>& Xt) {
-  static_assert(N <= kUnrolledSolveSize, "unrolled: small blocks only");
-  return detail::cholesky_solve_unrolled<N, Part, Mat<K, N>>(M, Bt, Xt);
 }
 
 /// Solves M x = b by LU with partial pivoting (Eigen): the reference and the fallback.
