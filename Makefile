@@ -148,15 +148,15 @@ clean:
 # long quaternion integrations (a 100 s vacuum energy run at 1e-12 and the validation and
 # end-to-end runs at 1e-13: 212 s and 84 s under ASan, 5 of the suite's CPU-minutes); every
 # quaternion layout still runs sanitized in ClusterLayouts and the short QuaternionAttitude tests.
-# And three of the sequence campaign tests (132, 83 and 76 s under ASan, 2 s together normally):
-# the stage and released-leg columns, their statistics and footprints still run sanitized in
-# McSequence.ColumnsFollowTheSequence and McSequence.ReleasedLegsHaveTheirFootprints, the resume
-# path in McCampaign.*. And the two whole Orion-like sequences (the full sequence with its
+# And four of the five sequence campaign tests (132, 83, 76 and 71 s under ASan, 2.5 s together
+# normally; each runs the test campaign in its own process): the campaign's runs, stage and
+# released-leg columns, statistics, footprints and KML still run sanitized in
+# McSequence.ReleasedLegsHaveTheirFootprints, the resume path in McCampaign.*. And the two whole Orion-like sequences (the full sequence with its
 # one-drogue-out variant, and the main-out streamer to the ground: 36 and 20 s under ASan, 1.5 s
 # normally): their actions (deploy, extract, release, fly-on, failures) run sanitized in the
 # short Sequence.* tests.
 ASAN_DIR ?= build-asan
-ASAN_EXCLUDE := ^ClusterDynamics\.|^Cli\.CampaignStoppedBySigterm|^QuaternionAttitude\.(VacuumEnergy|AgreesWithEuler)|^McSequence\.(StageColumnsEqualTheRunsStageTable|ResumedCampaignEqualsAnUninterruptedOne|AStageThatDoesNotHappenIsNaNAndNotCounted)|^Sequence\.OrionLike(FullSequenceAndItsOneDrogueOutVariant|MainOutStreamsAboveTheCapsuleToTheGround)
+ASAN_EXCLUDE := ^ClusterDynamics\.|^Cli\.CampaignStoppedBySigterm|^QuaternionAttitude\.(VacuumEnergy|AgreesWithEuler)|^McSequence\.(StageColumnsEqualTheRunsStageTable|ResumedCampaignEqualsAnUninterruptedOne|AStageThatDoesNotHappenIsNaNAndNotCounted|ColumnsFollowTheSequence)|^Sequence\.OrionLike(FullSequenceAndItsOneDrogueOutVariant|MainOutStreamsAboveTheCapsuleToTheGround)
 test-asan: deps
 	@if [ ! -f $(ASAN_DIR)/build.ninja ]; then \
 	  CXX=clang++ cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
