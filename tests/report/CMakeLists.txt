@@ -8,8 +8,10 @@ set(PRPS_REPORT_JS_TESTS ${PROJECT_SOURCE_DIR}/report/test)
 add_test(NAME report_fixtures
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/make_fixtures.sh $<TARGET_FILE:prps> ${PRPS_NODE}
                  ${PROJECT_SOURCE_DIR} ${PRPS_REPORT_TEST_DIR})
-# About 6 s; the limit is for the sanitizer build (make test-asan), where the runs are ~15x slower.
-set_tests_properties(report_fixtures PROPERTIES FIXTURES_SETUP prps_report TIMEOUT 180)
+# About 6 s; the limit is for the sanitizer build (make test-asan), where the runs are ~15x
+# slower: 70 s to 150 s there alone since the sequence fixtures, and it passed 180 s when the
+# machine was also compiling (2026-12-18), so the limit leaves room for a shared machine.
+set_tests_properties(report_fixtures PROPERTIES FIXTURES_SETUP prps_report TIMEOUT 900)
 
 add_test(NAME report_browser_run
          COMMAND ${PRPS_NODE} ${PRPS_REPORT_JS_TESTS}/run_page.test.mjs
