@@ -92,9 +92,10 @@ foreach(PRPS_LAYOUT_FORM payload confluence)
       list(APPEND PRPS_LIB_SOURCES ${instance})
       # A cluster's equations are one large function per stage (7+ bodies unrolled), past GCC's
       # default growth limits for large functions, so GCC left Eigen's small fixed-size kernels
-      # as out-of-line calls inside them: raising the limits cut BM_EomEvaluationCluster3 by a
-      # quarter (docs/performance.md, "Inlining the cluster"). The paper's system (N = 1) is
-      # already fully inlined and measured no better with them, so it keeps the defaults.
+      # as out-of-line calls inside them: raising the limits cut the cluster's mass-matrix
+      # assembly from 1 018 to 283 ns (docs/performance.md, "Inlining the cluster and the
+      # interleaved block solve"). The paper's system (N = 1) stays under the limits and measured
+      # slower with them (500 -> 585-660 ns), so it keeps the defaults.
       if(PRPS_LAYOUT_CANOPIES GREATER 1 AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
         set_source_files_properties(${instance} PROPERTIES COMPILE_OPTIONS
           "--param=large-function-growth=1000;--param=large-function-insns=20000;--param=inline-unit-growth=1000")

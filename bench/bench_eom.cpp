@@ -70,8 +70,10 @@ void BM_EomEvaluation(benchmark::State& state) {
 BENCHMARK(BM_EomEvaluation<system::Attitude::kEuler>)->Name("BM_EomEvaluation");
 BENCHMARK(BM_EomEvaluation<system::Attitude::kQuaternion>)->Name("BM_EomEvaluationQuaternion");
 
-// One evaluation of the three-canopy cluster in the payload form (24 DoF; issue 12 target:
-// <= 3x BM_EomEvaluation), at the SRB three-mains case's state during the reefed stage.
+// One evaluation of the three-canopy cluster in the payload form (24 DoF), at the SRB
+// three-mains case's state during the reefed stage, every load active. Issue 12's <= 3x is taken
+// against its like-for-like counterpart, BM_EomEvaluationReefed (and BM_EomEvaluationCluster3Vacuum
+// against BM_EomEvaluation), docs/performance.md.
 template <system::Attitude A>
 void BM_EomEvaluationCluster3(benchmark::State& state) {
   // Risers stretched and canopies reefed (t = 3 s): every model is active.
